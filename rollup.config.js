@@ -1,0 +1,42 @@
+// Builds dist/: ESM library entries with three external (code-split so each item type and the calibration
+// path load only when used), the tracking worker as one classic script (MediaPipe inside, it needs
+// importScripts), and a self-contained standalone build for a plain <script> tag.
+import typescript from '@rollup/plugin-typescript';
+import resolve from '@rollup/plugin-node-resolve';
+import commonjs from '@rollup/plugin-commonjs';
+import terser from '@rollup/plugin-terser';
+
+const ts = () =>
+  typescript({ tsconfig: './tsconfig.json', declaration: false, declarationDir: undefined, outDir: 'dist', noEmitOnError: true });
+const minify = () => terser({ ecma: 2022, module: true, compress: { passes: 2 } });
+const external = (id) => id === 'three' || id.startsWith('three/');
+
+export default [
+  {
+    input: {
+      index: 'src/index.ts',
+      define: 'src/define.ts',
+      glasses: 'src/items/glasses/index.ts',
+      calibration: 'src/calibration/index.ts',
+    },
+    external,
+    plugins: [resolve(), ts(), minify()],
+    output: {
+      dir: 'dist',
+      format: 'es',
+      entryFileNames: '[name].js',
+      chunkFileNames: 'chunks/[name]-[hash].js',
+      sourcemap: true,
+    },
+  },
+  {
+    input: 'src/tracking/worker/tracking-worker.ts',
+    plugins: [resolve(), commonjs(), ts(), terser({ ecma: 2022 })],
+    output: { file: 'dist/tracking-worker.js', format: 'iife', sourcemap: true },
+  },
+  {
+    input: 'src/standalone.ts',
+    plugins: [resolve(), ts(), minify()],
+    output: { file: 'dist/truesize-tryon.standalone.js', format: 'es', inlineDynamicImports: true, sourcemap: true },
+  },
+];
