@@ -25,7 +25,7 @@ export default [
       dir: 'dist',
       format: 'es',
       entryFileNames: '[name].js',
-      chunkFileNames: 'chunks/[name]-[hash].js',
+      chunkFileNames: '[name]-[hash].js',
       sourcemap: true,
     },
   },
