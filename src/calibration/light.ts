@@ -70,7 +70,9 @@ function checkImage(image: ImageLike): void {
  */
 export function meanLuma(image: ImageLike, step = 1): number {
   checkImage(image);
-  const { data, width, height } = image;
+  const { width, height } = image;
+  // Plain Uint8Array views read and write faster than Uint8ClampedArray in V8.
+  const data = new Uint8Array(image.data.buffer, image.data.byteOffset, width * height * 4);
   const s = Math.max(1, Math.floor(step));
   if (width === 0 || height === 0) return 0;
   // Integer weights 306/601/117 (sum 1024) accumulate exactly in doubles; per row sums stay < 2^53.
@@ -103,6 +105,8 @@ export function lightGain(mean: number, options: LightOptions = {}): number {
   return Math.min(maxGain, target / mean);
 }
 
+const LITTLE_ENDIAN = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+
 const lutCache = { gain: NaN, lut: new Uint8Array(256) };
 
 function lutFor(gain: number): Uint8Array {
@@ -123,9 +127,22 @@ export function applyGain(src: ImageLike, gain: number, dst: ImageLike = src): v
   }
   if (!(gain >= 0) || !Number.isFinite(gain)) throw new RangeError(`light: invalid gain ${gain}`);
   const lut = lutFor(gain);
-  const s = src.data;
-  const d = dst.data;
   const n = src.width * src.height * 4;
+  const so = src.data.byteOffset;
+  const dOff = dst.data.byteOffset;
+  if (LITTLE_ENDIAN && so % 4 === 0 && dOff % 4 === 0) {
+    // One 32-bit word per pixel: three table look-ups, alpha kept by a mask.
+    const s32 = new Uint32Array(src.data.buffer, so, n >> 2);
+    const d32 = new Uint32Array(dst.data.buffer, dOff, n >> 2);
+    const m = n >> 2;
+    for (let i = 0; i < m; i++) {
+      const w = s32[i]!;
+      d32[i] = (w & 0xff000000) | (lut[(w >>> 16) & 255]! << 16) | (lut[(w >>> 8) & 255]! << 8) | lut[w & 255]!;
+    }
+    return;
+  }
+  const s = new Uint8Array(src.data.buffer, so, n);
+  const d = new Uint8Array(dst.data.buffer, dOff, n);
   for (let i = 0; i < n; i += 4) {
     d[i] = lut[s[i]!]!;
     d[i + 1] = lut[s[i + 1]!]!;
