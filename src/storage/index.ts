@@ -1,0 +1,21 @@
+/**
+ * On-device calibration profile storage: IndexedDB, localStorage or memory behind one interface, with a
+ * versioned schema. No side effects at import; nothing is ever sent off the device. See docs/storage.md.
+ */
+export { createProfileStore, DEFAULT_NAMESPACE } from './store.js';
+export { cameraKey, toIntrinsics } from './camera.js';
+export { SCHEMA_MARKER, SCHEMA_VERSION } from './schema.js';
+export type {
+  CalibrationProfile,
+  CameraIdentity,
+  FaceScaleSource,
+  ProfileEntry,
+  ProfileStore,
+  ProfileStoreOptions,
+  StorageBackendName,
+  StorageBackendOption,
+  StorageWarning,
+  StorageWarningCode,
+  StoredFaceScale,
+  StoredIntrinsics,
+} from './types.js';

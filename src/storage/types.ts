@@ -1,0 +1,153 @@
+/**
+ * Public types of the on-device calibration profile store. See docs/storage.md for the stored layout.
+ * Nothing here is ever sent off the device.
+ */
+
+/** Which storage a store uses. `'auto'` (an option only) tries IndexedDB, then localStorage, then memory. */
+export type StorageBackendName = 'indexeddb' | 'localstorage' | 'memory';
+
+/** The `backend` option of {@link createProfileStore}. */
+export type StorageBackendOption = 'auto' | StorageBackendName;
+
+/** Where a face scale came from, best first: an ID-1 card, the iris, an anthropometric prior. */
+export type FaceScaleSource = 'card' | 'iris' | 'prior';
+
+/**
+ * A camera calibration result as stored. Pixels of an image of `width` x `height` (OpenCV convention:
+ * x right, y down, principal point measured from the top-left corner).
+ */
+export interface StoredIntrinsics {
+  /** Focal length in pixels along x; finite and > 0. */
+  fx: number;
+  /** Focal length in pixels along y; finite and > 0. */
+  fy: number;
+  /** Principal point x in pixels, 0..width. */
+  cx: number;
+  /** Principal point y in pixels, 0..height. */
+  cy: number;
+  /** Image width in pixels the calibration applies to (positive integer). */
+  width: number;
+  /** Image height in pixels the calibration applies to (positive integer). */
+  height: number;
+  /** OpenCV distortion coefficients in OpenCV's order (k1, k2, p1, p2, k3, ...); 0 to 14 finite numbers. */
+  distortion: number[];
+  /** Root-mean-square reprojection error of the solve, in pixels (>= 0). */
+  rms: number;
+  /** Standard deviation of `fx` in pixels, from the solver's Jacobian (>= 0). */
+  fxStd: number;
+  /** Solver that produced the result, for example `'bundle'` or `'planar'` (non-empty string). */
+  method: string;
+  /** When the calibration finished, as an ISO 8601 date-time string. */
+  calibratedAt: string;
+}
+
+/** The shopper's metric face scale. At least one of the two measurements is present. */
+export interface StoredFaceScale {
+  /** Horizontal visible iris diameter in millimetres (finite, > 0). */
+  irisDiameterMm?: number;
+  /** Pupillary distance in millimetres (finite, > 0). */
+  pupillaryDistanceMm?: number;
+  /** Which reference produced the measurement. */
+  source: FaceScaleSource;
+  /** When it was measured, as an ISO 8601 date-time string. */
+  measuredAt: string;
+}
+
+/**
+ * What the store keeps per camera key. Each part is optional, so a face scale can be stored without
+ * intrinsics and vice versa, but a profile holds at least one part.
+ */
+export interface CalibrationProfile {
+  intrinsics?: StoredIntrinsics;
+  faceScale?: StoredFaceScale;
+}
+
+/** One entry of {@link ProfileStore.list}. */
+export interface ProfileEntry {
+  key: string;
+  profile: CalibrationProfile;
+}
+
+/** What identifies a camera for {@link cameraKey}: a `MediaDeviceInfo` plus the track's resolution. */
+export interface CameraIdentity {
+  /** `MediaDeviceInfo.deviceId` / `MediaTrackSettings.deviceId`; may be empty before permission. */
+  deviceId?: string | null;
+  /** `MediaDeviceInfo.label`; may be empty before permission. */
+  label?: string | null;
+  /** Frame width in pixels (positive integer, as in `MediaTrackSettings.width`). */
+  width: number;
+  /** Frame height in pixels (positive integer). */
+  height: number;
+  /**
+   * Key by label even when a device id is present, for browsers that rotate device ids (for example in
+   * private windows). Default false.
+   */
+  preferLabel?: boolean;
+}
+
+/** Why a store warned. Warnings never stop an operation; errors reject it. */
+export type StorageWarningCode =
+  /** An entry could not be parsed or failed validation; it was ignored (and left as it is by reads). */
+  | 'corrupt-entry'
+  /** An entry does not carry the TrueSize schema marker; it was ignored and is never overwritten. */
+  | 'foreign-entry'
+  /** An entry was written by a newer SDK (higher schema version); it was ignored and is never overwritten. */
+  | 'newer-entry'
+  /** A `put` replaced a corrupt entry. */
+  | 'corrupt-replaced'
+  /** The requested backend is unavailable; the store uses the next one (ultimately memory). */
+  | 'backend-fallback';
+
+export interface StorageWarning {
+  code: StorageWarningCode;
+  /** Human-readable explanation; also what the default handler passes to `console.warn`. */
+  message: string;
+  /** The profile key concerned, when there is one. */
+  key?: string;
+  /** The underlying error, when there is one. */
+  cause?: unknown;
+}
+
+export interface ProfileStoreOptions {
+  /** Default `'auto'`: IndexedDB, then localStorage, then memory. */
+  backend?: StorageBackendOption;
+  /**
+   * Separates this SDK's data from the page's: the IndexedDB database name and the localStorage key prefix
+   * (`<namespace>:profile:`). Letters, digits, `.`, `_`, `-`; 1 to 64 characters. Default `'truesize-tryon'`.
+   */
+  namespace?: string;
+  /** Receives every warning. Default: `console.warn(warning.message)`. */
+  onWarning?: (warning: StorageWarning) => void;
+}
+
+/**
+ * Calibration profiles on this device, keyed by {@link cameraKey}. All methods are async and reject only
+ * with a `TryOnError`: `'storage-failed'` when the storage itself fails or refuses (the previous profile
+ * is kept), `'invalid-argument'` for a bad key or profile.
+ */
+export interface ProfileStore {
+  /**
+   * The backend in use. Before {@link ProfileStore.ready} settles it is the best guess (the first candidate
+   * whose global exists); afterwards it is final.
+   */
+  readonly backend: StorageBackendName;
+  /** Resolves with the backend in use once it has been opened (or fallen back to memory). Never rejects. */
+  ready(): Promise<StorageBackendName>;
+  /**
+   * The profile stored under `key`, migrated to the current schema, or null when there is none or the entry
+   * is corrupt, foreign or newer (each warns). Reads never write.
+   */
+  get(key: string): Promise<CalibrationProfile | null>;
+  /**
+   * Validates and stores `profile` under `key`, replacing the whole profile. Replaces an absent, valid or
+   * corrupt entry; rejects with `'storage-failed'` without writing when the entry is newer or foreign.
+   * When the write fails the previous profile is kept.
+   */
+  put(key: string, profile: CalibrationProfile): Promise<void>;
+  /** Removes whatever is stored under `key` (whether valid or not). Resolves when there was nothing. */
+  delete(key: string): Promise<void>;
+  /** Every valid profile in this namespace, sorted by key. Invalid entries are skipped with a warning. */
+  list(): Promise<ProfileEntry[]>;
+  /** Removes every entry in this namespace (valid or not): the "forget my calibration" action. */
+  clear(): Promise<void>;
+}
