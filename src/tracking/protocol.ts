@@ -1,0 +1,73 @@
+/** Messages between the page and the tracking worker. Plain data only (structured-clone safe). */
+import type { TryOnErrorCode } from '../core/errors.js';
+
+export type LightNormalization = 'auto' | 'on' | 'off';
+
+export interface TrackerInit {
+  type: 'init';
+  /** Folder with vision_wasm_internal.js / .wasm. */
+  wasmBase: string;
+  faceModelUrl?: string;
+  handModelUrl?: string;
+  numHands?: number;
+  lightNormalization: LightNormalization;
+  /** Tracking thresholds (0..1). */
+  minFaceDetectionConfidence: number;
+  minFacePresenceConfidence: number;
+  minHandDetectionConfidence: number;
+}
+
+export interface TrackerFrame {
+  type: 'frame';
+  id: number;
+  /** Monotonic milliseconds; must increase for the worker's whole life (MediaPipe VIDEO mode). */
+  timestamp: number;
+  bitmap: ImageBitmap;
+  /** Which trackers to run on this frame. */
+  face: boolean;
+  hands: boolean;
+}
+
+export interface TrackedFace {
+  /** x, y in source pixels, z in MediaPipe's relative units; 478 x 3 values. */
+  landmarks: Float32Array;
+}
+
+export interface TrackedHand {
+  /** 21 x 3: x, y in source pixels, z relative. */
+  landmarks: Float32Array;
+  /** 21 x 3 in metres, MediaPipe's hand-centred world frame. */
+  worldLandmarks: Float32Array;
+  handedness: 'Left' | 'Right';
+  score: number;
+}
+
+export interface TrackerResult {
+  type: 'result';
+  id: number;
+  timestamp: number;
+  width: number;
+  height: number;
+  faces: TrackedFace[];
+  hands: TrackedHand[];
+  /** Mean luma (0-255) of the frame before normalisation, when measured. */
+  meanLuma: number | null;
+  lightNormalized: boolean;
+  inferenceMs: number;
+}
+
+export interface TrackerReady {
+  type: 'ready';
+}
+
+export interface TrackerFailure {
+  type: 'error';
+  /** The frame id the failure belongs to, or -1 for initialisation. */
+  id: number;
+  code: TryOnErrorCode;
+  message: string;
+  url?: string;
+}
+
+export type ToWorker = TrackerInit | TrackerFrame | { type: 'dispose' };
+export type FromWorker = TrackerReady | TrackerResult | TrackerFailure;

@@ -1,0 +1,178 @@
+/**
+ * The tracking worker: MediaPipe inference off the main thread so rendering never waits for it. Built as
+ * one classic script (dist/tracking-worker.js) with tasks-vision inside, because MediaPipe's wasm loader
+ * needs `importScripts`. Frames arrive as transferred ImageBitmaps; results go back as plain arrays in
+ * source pixels. Nothing leaves the device: the worker only fetches the model and wasm files.
+ */
+import { FaceLandmarker, FilesetResolver, HandLandmarker } from '@mediapipe/tasks-vision';
+import { meanLuma, normalizeLight } from '../../calibration/light.js';
+import type { FromWorker, ToWorker, TrackedFace, TrackedHand, TrackerFrame, TrackerInit } from '../protocol.js';
+
+interface WorkerScope {
+  onmessage: ((event: MessageEvent<ToWorker>) => void) | null;
+  postMessage(message: FromWorker): void;
+  close(): void;
+}
+const scope = globalThis as unknown as WorkerScope;
+
+let config: TrackerInit | null = null;
+let face: FaceLandmarker | null = null;
+let hands: HandLandmarker | null = null;
+let lastTimestamp = 0;
+let canvas: OffscreenCanvas | null = null;
+let context: OffscreenCanvasRenderingContext2D | null = null;
+let probe: OffscreenCanvasRenderingContext2D | null = null;
+let dim = false;
+let frameCount = 0;
+
+class AssetError extends Error {
+  constructor(readonly url: string, message: string) {
+    super(message);
+  }
+}
+
+async function fetchModel(url: string): Promise<Uint8Array> {
+  let response: Response;
+  try {
+    response = await fetch(url);
+  } catch (error) {
+    throw new AssetError(url, `could not fetch ${url} (${(error as Error).message})`);
+  }
+  if (!response.ok) throw new AssetError(url, `${url} answered HTTP ${response.status}`);
+  return new Uint8Array(await response.arrayBuffer());
+}
+
+async function initialise(init: TrackerInit): Promise<void> {
+  config = init;
+  const [faceModel, handModel] = await Promise.all([
+    init.faceModelUrl ? fetchModel(init.faceModelUrl) : Promise.resolve(null),
+    init.handModelUrl ? fetchModel(init.handModelUrl) : Promise.resolve(null),
+  ]);
+  const wasmBase = init.wasmBase.replace(/\/$/, '');
+  let fileset;
+  try {
+    fileset = await FilesetResolver.forVisionTasks(wasmBase);
+  } catch (error) {
+    throw new AssetError(`${wasmBase}/vision_wasm_internal.js`, `could not load MediaPipe wasm (${(error as Error).message})`);
+  }
+  try {
+    if (faceModel) {
+      face = await FaceLandmarker.createFromOptions(fileset, {
+        baseOptions: { modelAssetBuffer: faceModel, delegate: 'CPU' },
+        runningMode: 'VIDEO',
+        numFaces: 1,
+        minFaceDetectionConfidence: init.minFaceDetectionConfidence,
+        minFacePresenceConfidence: init.minFacePresenceConfidence,
+        minTrackingConfidence: init.minFacePresenceConfidence,
+      });
+    }
+    if (handModel) {
+      hands = await HandLandmarker.createFromOptions(fileset, {
+        baseOptions: { modelAssetBuffer: handModel, delegate: 'CPU' },
+        runningMode: 'VIDEO',
+        numHands: init.numHands ?? 1,
+        minHandDetectionConfidence: init.minHandDetectionConfidence,
+        minHandPresenceConfidence: init.minHandDetectionConfidence,
+        minTrackingConfidence: init.minHandDetectionConfidence,
+      });
+    }
+  } catch (error) {
+    const url = `${wasmBase}/vision_wasm_internal.wasm`;
+    throw new AssetError(url, `could not start MediaPipe from ${wasmBase} (${(error as Error).message})`);
+  }
+}
+
+/** Decides whether this frame needs light normalisation; measures the mean on a 64x48 thumbnail. */
+function measureLight(bitmap: ImageBitmap): number | null {
+  if (!config || config.lightNormalization === 'off') return null;
+  if (config.lightNormalization === 'on') return null;
+  // Re-measure every 10th frame: light changes slowly.
+  if (frameCount % 10 !== 0) return null;
+  if (!probe) probe = new OffscreenCanvas(64, 48).getContext('2d', { willReadFrequently: true });
+  if (!probe) return null;
+  probe.drawImage(bitmap, 0, 0, 64, 48);
+  const mean = meanLuma(probe.getImageData(0, 0, 64, 48));
+  dim = mean < 80;
+  return mean;
+}
+
+function pixels(bitmap: ImageBitmap): ImageData {
+  if (!canvas || canvas.width !== bitmap.width || canvas.height !== bitmap.height) {
+    canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    context = canvas.getContext('2d', { willReadFrequently: true });
+  }
+  context!.drawImage(bitmap, 0, 0);
+  return context!.getImageData(0, 0, bitmap.width, bitmap.height);
+}
+
+function track(frame: TrackerFrame): void {
+  const started = performance.now();
+  const { bitmap } = frame;
+  const width = bitmap.width;
+  const height = bitmap.height;
+  const meanBefore = measureLight(bitmap);
+  let input: ImageBitmap | ImageData = bitmap;
+  let normalized = false;
+  if (config && (config.lightNormalization === 'on' || (config.lightNormalization === 'auto' && dim))) {
+    const image = pixels(bitmap);
+    normalized = normalizeLight(image, { force: config.lightNormalization === 'on' }).applied;
+    input = image;
+  }
+  frameCount++;
+  const timestamp = Math.max(lastTimestamp + 1, Math.round(frame.timestamp));
+  lastTimestamp = timestamp;
+  const faces: TrackedFace[] = [];
+  const handsOut: TrackedHand[] = [];
+  if (frame.face && face) {
+    const result = face.detectForVideo(input, timestamp);
+    for (const lm of result.faceLandmarks) {
+      const out = new Float32Array(lm.length * 3);
+      lm.forEach((p, i) => { out[i * 3] = p.x * width; out[i * 3 + 1] = p.y * height; out[i * 3 + 2] = p.z * width; });
+      faces.push({ landmarks: out });
+    }
+  }
+  if (frame.hands && hands) {
+    const result = hands.detectForVideo(input, timestamp);
+    result.landmarks.forEach((lm, h) => {
+      const world = result.worldLandmarks[h] ?? [];
+      const out = new Float32Array(63);
+      const w = new Float32Array(63);
+      lm.forEach((p, i) => { out[i * 3] = p.x * width; out[i * 3 + 1] = p.y * height; out[i * 3 + 2] = p.z * width; });
+      world.forEach((p, i) => { w[i * 3] = p.x; w[i * 3 + 1] = p.y; w[i * 3 + 2] = p.z; });
+      const category = result.handedness[h]?.[0];
+      handsOut.push({ landmarks: out, worldLandmarks: w, handedness: category?.categoryName === 'Left' ? 'Left' : 'Right', score: category?.score ?? 0 });
+    });
+  }
+  bitmap.close();
+  const transfer = [...faces.map((f) => f.landmarks.buffer), ...handsOut.flatMap((h) => [h.landmarks.buffer, h.worldLandmarks.buffer])];
+  (scope.postMessage as (m: FromWorker, t: Transferable[]) => void)(
+    { type: 'result', id: frame.id, timestamp: frame.timestamp, width, height, faces, hands: handsOut, meanLuma: meanBefore, lightNormalized: normalized, inferenceMs: performance.now() - started },
+    transfer as Transferable[],
+  );
+}
+
+scope.onmessage = (event) => {
+  const message = event.data;
+  if (message.type === 'init') {
+    initialise(message).then(
+      () => scope.postMessage({ type: 'ready' }),
+      (error: unknown) =>
+        scope.postMessage({
+          type: 'error', id: -1, code: 'asset-load-failed',
+          message: (error as Error).message,
+          ...(error instanceof AssetError ? { url: error.url } : {}),
+        }),
+    );
+  } else if (message.type === 'frame') {
+    try {
+      track(message);
+    } catch (error) {
+      message.bitmap.close();
+      scope.postMessage({ type: 'error', id: message.id, code: 'tracking-failed', message: (error as Error).message });
+    }
+  } else if (message.type === 'dispose') {
+    face?.close();
+    hands?.close();
+    scope.close();
+  }
+};
