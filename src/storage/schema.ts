@@ -193,7 +193,7 @@ function validateFaceScale(v: unknown): StoredFaceScale | string {
   }
   const measuredAt = v['measuredAt'];
   if (!isIsoDateTime(measuredAt)) return msg(`${p}.measuredAt`, 'must be an ISO 8601 date-time string');
-  const out: StoredFaceScale = { source: source as FaceScaleSource, measuredAt };
+  const out: Partial<StoredFaceScale> = {};
   for (const name of ['irisDiameterMm', 'pupillaryDistanceMm'] as const) {
     const x = v[name];
     if (x === undefined) continue;
@@ -203,7 +203,7 @@ function validateFaceScale(v: unknown): StoredFaceScale | string {
   if (out.irisDiameterMm === undefined && out.pupillaryDistanceMm === undefined) {
     return msg(p, 'needs irisDiameterMm or pupillaryDistanceMm');
   }
-  return out;
+  return { ...out, source: source as FaceScaleSource, measuredAt };
 }
 
 function fail(path: string, what: string): Validated {

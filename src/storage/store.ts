@@ -142,10 +142,13 @@ export function createProfileStore(options: ProfileStoreOptions = {}): ProfileSt
     const what = key === null ? 'calibration profiles' : `the calibration profile "${key}"`;
     const name = errorName(error);
     const quota = name === 'QuotaExceededError' || name === 'NS_ERROR_DOM_QUOTA_REACHED';
+    const writing = action !== 'read' && action !== 'list';
     const advice = quota
       ? 'Site storage is full: free space for this site (or clear() old profiles); the previous profile is kept.'
-      : 'Site storage may be blocked or failing; the previous profile is kept, and the page can go on without storage ' +
-        "(calibrate again, or use backend 'memory').";
+      : writing
+        ? 'Site storage may be blocked or failing; the previous profile is kept, and the page can go on without ' +
+          "storage (calibrate again, or use backend 'memory')."
+        : "Site storage may be blocked or failing; go on without the stored profile (calibrate again, or use backend 'memory').";
     return new TryOnError('storage-failed', `Could not ${action} ${what} in ${where(b)} (${describeError(error)}). ${advice}`, {
       cause: error,
     });
