@@ -1,0 +1,58 @@
+/**
+ * Where models, wasm and optional heavy libraries come from. One configurable asset base (the viewer's
+ * `asset-base` attribute); by default models come from the official MediaPipe model host. Layout under a
+ * self-hosted base (docs/self-hosting.md):
+ *   <base>/mediapipe/wasm/vision_wasm_internal.{js,wasm}
+ *   <base>/models/face_landmarker.task, hand_landmarker.task
+ *   <base>/opencv/index.js (calibration path only)
+ */
+/** The tasks-vision wasm as MediaPipe's own guides load it, pinned to the bundled version. */
+export const OFFICIAL_WASM_BASE = 'https://cdn.jsdelivr.net/npm/@mediapipe/tasks-vision@1.2.3/wasm';
+
+export const OFFICIAL_MODEL_URLS = {
+  face: 'https://storage.googleapis.com/mediapipe-models/face_landmarker/face_landmarker/float16/1/face_landmarker.task',
+  hand: 'https://storage.googleapis.com/mediapipe-models/hand_landmarker/hand_landmarker/float16/1/hand_landmarker.task',
+} as const;
+
+export interface AssetUrls {
+  wasmBase: string;
+  faceModel: string;
+  handModel: string;
+  opencv: string;
+}
+
+function resolveUrl(path: string, base: string): string {
+  try {
+    return new URL(path, base).href;
+  } catch {
+    return path;
+  }
+}
+
+/**
+ * The URLs for an asset base. Without a base, models come from the official MediaPipe model host, the
+ * wasm from the pinned package on jsDelivr, and opencv.js from beside the SDK; production sites should
+ * self-host (set `asset-base`).
+ */
+export function assetUrls(assetBase: string | null, pageUrl: string, sdkUrl: string): AssetUrls {
+  if (assetBase) {
+    const base = resolveUrl(assetBase.endsWith('/') ? assetBase : `${assetBase}/`, pageUrl);
+    return {
+      wasmBase: resolveUrl('mediapipe/wasm', base),
+      faceModel: resolveUrl('models/face_landmarker.task', base),
+      handModel: resolveUrl('models/hand_landmarker.task', base),
+      opencv: resolveUrl('opencv/index.js', base),
+    };
+  }
+  return {
+    wasmBase: OFFICIAL_WASM_BASE,
+    faceModel: OFFICIAL_MODEL_URLS.face,
+    handModel: OFFICIAL_MODEL_URLS.hand,
+    opencv: resolveUrl('./opencv/index.js', sdkUrl),
+  };
+}
+
+/** Resolves a product's own asset URL (a glTF) against the page. */
+export function resolveProductAsset(path: string, pageUrl: string): string {
+  return resolveUrl(path, pageUrl);
+}

@@ -1,0 +1,105 @@
+/**
+ * The three.js stage drawn over the camera image: a transparent WebGL canvas, a camera built from the
+ * intrinsics, a scene root in the OpenGL camera frame (millimetres; mirrored for the selfie view), soft
+ * lights, and an occluder layer drawn first into depth only. Integrators reach it as `viewer.stage`.
+ */
+import {
+  AmbientLight, DirectionalLight, Group, HemisphereLight, PerspectiveCamera, Scene, SRGBColorSpace, WebGLRenderer,
+} from 'three';
+import type { ViewLayout } from '../math/projection.js';
+import type { Intrinsics } from '../math/types.js';
+import { applyIntrinsicsToCamera, applyMirrorToRoot } from './camera-from-intrinsics.js';
+
+export interface StageOptions {
+  canvas: HTMLCanvasElement;
+  /** Called when the WebGL context is lost (and again with `restored` true when it comes back). */
+  onContextChange?: (state: 'lost' | 'restored') => void;
+}
+
+export class Stage {
+  readonly scene = new Scene();
+  readonly camera = new PerspectiveCamera();
+  /** Everything placed in camera space goes under `root`: x right, y up, -z forward, millimetres. */
+  readonly root = new Group();
+  /** Depth-only occluders (head, hands) so items pass behind the body. */
+  readonly occluders = new Group();
+  readonly renderer: WebGLRenderer;
+  private layout: ViewLayout = { width: 1, height: 1, fit: 'cover', mirror: false };
+  private intrinsics: Intrinsics | null = null;
+  private pixelRatio = 1;
+  private contextLost = false;
+  private readonly onLost: (e: Event) => void;
+  private readonly onRestored: () => void;
+
+  constructor(private readonly options: StageOptions) {
+    this.renderer = new WebGLRenderer({ canvas: options.canvas, alpha: true, antialias: true, premultipliedAlpha: true, preserveDrawingBuffer: true });
+    this.renderer.outputColorSpace = SRGBColorSpace;
+    this.renderer.setClearColor(0x000000, 0);
+    this.root.name = 'tryon-root';
+    this.occluders.name = 'tryon-occluders';
+    this.occluders.renderOrder = -1;
+    this.scene.add(this.root);
+    this.root.add(this.occluders);
+    this.scene.add(new HemisphereLight(0xffffff, 0x555566, 1.6));
+    this.scene.add(new AmbientLight(0xffffff, 0.3));
+    const key = new DirectionalLight(0xffffff, 1.8);
+    key.position.set(200, 400, 600);
+    this.scene.add(key);
+    this.onLost = (e: Event) => {
+      e.preventDefault();
+      this.contextLost = true;
+      options.onContextChange?.('lost');
+    };
+    this.onRestored = () => {
+      this.contextLost = false;
+      options.onContextChange?.('restored');
+    };
+    options.canvas.addEventListener('webglcontextlost', this.onLost);
+    options.canvas.addEventListener('webglcontextrestored', this.onRestored);
+  }
+
+  get isContextLost(): boolean {
+    return this.contextLost;
+  }
+
+  /** The element layout and the source camera's intrinsics; call on resize, source change or calibration. */
+  configure(intrinsics: Intrinsics, layout: ViewLayout, pixelRatio: number): Intrinsics {
+    this.intrinsics = intrinsics;
+    this.layout = layout;
+    this.pixelRatio = pixelRatio;
+    this.renderer.setPixelRatio(pixelRatio);
+    this.renderer.setSize(layout.width, layout.height, false);
+    applyMirrorToRoot(this.root, layout.mirror);
+    return applyIntrinsicsToCamera(this.camera, intrinsics, layout);
+  }
+
+  get viewLayout(): Readonly<ViewLayout> {
+    return this.layout;
+  }
+
+  get sourceIntrinsics(): Intrinsics | null {
+    return this.intrinsics;
+  }
+
+  get devicePixelRatio(): number {
+    return this.pixelRatio;
+  }
+
+  render(): void {
+    if (this.contextLost) return;
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  dispose(): void {
+    this.options.canvas.removeEventListener('webglcontextlost', this.onLost);
+    this.options.canvas.removeEventListener('webglcontextrestored', this.onRestored);
+    this.scene.traverse((object) => {
+      const mesh = object as { geometry?: { dispose(): void }; material?: { dispose(): void } | { dispose(): void }[] };
+      mesh.geometry?.dispose();
+      const materials = Array.isArray(mesh.material) ? mesh.material : mesh.material ? [mesh.material] : [];
+      for (const m of materials) m.dispose();
+    });
+    this.renderer.dispose();
+    this.renderer.forceContextLoss();
+  }
+}
