@@ -344,6 +344,28 @@ function solvePose(K: Intrinsics, model: [number, number][], px: Vec2[]): Solved
   return { R, t, rms: Math.sqrt(cost / 4), J: jacobian(K, model, px, R, t) };
 }
 
+/**
+ * Perspective-corrected aspect ratio (long side / short side) of the rectangle whose image is the quad
+ * `corners` (pixels, in order around it), given intrinsics K: from the homography of the unit square,
+ * H ~ [w r1, h r2, t] in normalised coordinates, so w / h = |h1| / |h2|. NaN when degenerate.
+ */
+export function rectangleAspect(corners: readonly Vec2[], K: Intrinsics): number {
+  const norm = corners.map((p) => normalizePoint(K, p));
+  const H = homography4(
+    [
+      [0, 0],
+      [1, 0],
+      [1, 1],
+      [0, 1],
+    ],
+    norm,
+  );
+  if (!H) return NaN;
+  const a = Math.hypot(H[0]!, H[3]!, H[6]!);
+  const b = Math.hypot(H[1]!, H[4]!, H[7]!);
+  return Math.max(a, b) / Math.min(a, b);
+}
+
 function checkIntrinsics(K: Intrinsics): void {
   if (!K || !(K.fx > 0) || !(K.fy > 0) || !Number.isFinite(K.cx) || !Number.isFinite(K.cy)) {
     throw new TryOnError('invalid-argument', 'card-scale: intrinsics need positive fx, fy and finite cx, cy');

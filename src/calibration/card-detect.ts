@@ -1,0 +1,448 @@
+/**
+ * Finds an ID-1 card (85.60 x 53.98 mm) in a frame, for the card-on-forehead scale calibration.
+ *
+ * Coarse detection with opencv.js (lazy-loaded, calibration path only): grayscale, Gaussian blur, Canny,
+ * dilate, findContours, approxPolyDP; keep convex quadrilaterals whose perspective-corrected aspect is
+ * near 85.60 / 53.98 = 1.586 and whose area is plausible, optionally inside a search region (above the
+ * eyes, from face landmarks). Then each side is refined to sub-pixel accuracy in TypeScript: points on the
+ * straight middle part of each side (away from the rounded corners, radius 3.18 mm) are located at the
+ * maximum of the image gradient across the side (parabolic interpolation), a line is fitted to them by
+ * total least squares with outlier rejection, and neighbouring lines are intersected. The intersections
+ * are the card's virtual sharp corners, which is what 85.60 x 53.98 mm refers to. Every cv.Mat is freed.
+ */
+import { TryOnError } from '../core/errors.js';
+import type { Intrinsics, Vec2 } from '../math/types.js';
+import { ID1_CARD_MM, rectangleAspect } from './card-scale.js';
+import { loadOpenCV } from './opencv.js';
+import type { ImageLike } from './light.js';
+
+// eslint-disable-next-line @typescript-eslint/no-explicit-any
+type OpenCV = any;
+
+export interface Rect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+export interface CardDetectOptions {
+  /** An opencv.js instance already loaded; otherwise `loadOpenCV(openCVUrl)` is awaited. */
+  cv?: OpenCV;
+  /** Browser: URL of an ES module exporting `loadOpenCV` (see opencv.ts). */
+  openCVUrl?: string;
+  /**
+   * Intrinsics for the perspective-corrected aspect test. Default: a prior with fx = fy = image width
+   * and the principal point at the centre (a 53 degree horizontal field of view); the aspect test is
+   * tolerant enough for real webcams (50-95 degrees).
+   */
+  intrinsics?: Intrinsics;
+  /** Search only inside this rectangle (pixels). */
+  region?: Rect;
+  /** Relative tolerance of the aspect ratio (default 0.12: 1.40-1.78). */
+  aspectTolerance?: number;
+  /** Card area limits as fractions of the search area (default 0.003 and 0.6). */
+  minAreaFraction?: number;
+  maxAreaFraction?: number;
+  /** Canny thresholds on the blurred gray image (default 30, 90). */
+  cannyLow?: number;
+  cannyHigh?: number;
+}
+
+export type CardQuad = [Vec2, Vec2, Vec2, Vec2];
+
+export interface CardDetection {
+  /** Virtual sharp corners TL, TR, BR, BL as they appear in the image, sub-pixel. */
+  corners: CardQuad;
+  /** 0..1, from the aspect match, the edge support and the straightness of the sides. */
+  confidence: number;
+  /** Perspective-corrected aspect ratio of the refined quad. */
+  aspect: number;
+  /** RMS distance of the edge points from their fitted side lines, pixels. */
+  edgeResidualPx: number;
+  /** Fraction of the sampled side points that found a strong edge. */
+  edgeSupport: number;
+  reason?: undefined;
+}
+
+export interface CardMiss {
+  corners: null;
+  confidence: 0;
+  /** Why nothing was found, for the UI. */
+  reason: string;
+}
+
+export type CardDetectResult = CardDetection | CardMiss;
+
+const CARD_ASPECT = ID1_CARD_MM.width / ID1_CARD_MM.height;
+
+/**
+ * Search region for a card held flat on the forehead, from FaceLandmarker landmarks in pixels
+ * (478 or 468 points; uses the eye corners 33/263 and the forehead top 10): from about 1.9 eye-corner
+ * distances above the eye line down to just below it, 1.3 eye-corner distances either side of the centre.
+ */
+export function foreheadRegion(landmarks: readonly Vec2[], width: number, height: number): Rect {
+  if (!landmarks || landmarks.length < 468) {
+    throw new TryOnError('invalid-argument', 'card-detect: face landmarks (468 or 478 points, pixels) expected');
+  }
+  const a = landmarks[33]!;
+  const b = landmarks[263]!;
+  const eyeW = Math.hypot(b.x - a.x, b.y - a.y);
+  const cx = (a.x + b.x) / 2;
+  const eyeY = (a.y + b.y) / 2;
+  const top = Math.min(landmarks[10]!.y, eyeY) - 1.9 * eyeW;
+  const x0 = Math.max(0, Math.floor(cx - 1.3 * eyeW));
+  const x1 = Math.min(width, Math.ceil(cx + 1.3 * eyeW));
+  const y0 = Math.max(0, Math.floor(top));
+  const y1 = Math.min(height, Math.ceil(eyeY + 0.15 * eyeW));
+  return { x: x0, y: y0, width: Math.max(0, x1 - x0), height: Math.max(0, y1 - y0) };
+}
+
+/** Orders 4 points TL, TR, BR, BL (clockwise on screen, starting at the one nearest the top-left). */
+export function orderCorners(pts: readonly Vec2[]): CardQuad {
+  const cx = pts.reduce((s, p) => s + p.x, 0) / pts.length;
+  const cy = pts.reduce((s, p) => s + p.y, 0) / pts.length;
+  const sorted = pts.slice().sort((p, q) => Math.atan2(p.y - cy, p.x - cx) - Math.atan2(q.y - cy, q.x - cx));
+  let start = 0;
+  for (let i = 1; i < 4; i++) if (sorted[i]!.x + sorted[i]!.y < sorted[start]!.x + sorted[start]!.y) start = i;
+  return [0, 1, 2, 3].map((k) => ({ ...sorted[(start + k) % 4]! })) as CardQuad;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Sub-pixel side refinement on a float gray image
+
+interface Gray {
+  data: Float32Array;
+  width: number;
+  height: number;
+}
+
+function sample(g: Gray, x: number, y: number): number {
+  if (x < 0 || y < 0 || x > g.width - 1.001 || y > g.height - 1.001) return NaN;
+  const x0 = Math.floor(x);
+  const y0 = Math.floor(y);
+  const fx = x - x0;
+  const fy = y - y0;
+  const i = y0 * g.width + x0;
+  const d = g.data;
+  return (d[i]! * (1 - fx) + d[i + 1]! * fx) * (1 - fy) + (d[i + g.width]! * (1 - fx) + d[i + g.width + 1]! * fx) * fy;
+}
+
+interface Line {
+  /** Point on the line and unit direction. */
+  px: number;
+  py: number;
+  dx: number;
+  dy: number;
+}
+
+function fitLineTLS(pts: Vec2[], weights: number[]): Line | null {
+  let sw = 0;
+  let mx = 0;
+  let my = 0;
+  for (let i = 0; i < pts.length; i++) {
+    sw += weights[i]!;
+    mx += weights[i]! * pts[i]!.x;
+    my += weights[i]! * pts[i]!.y;
+  }
+  if (sw <= 0) return null;
+  mx /= sw;
+  my /= sw;
+  let sxx = 0;
+  let syy = 0;
+  let sxy = 0;
+  for (let i = 0; i < pts.length; i++) {
+    const ex = pts[i]!.x - mx;
+    const ey = pts[i]!.y - my;
+    sxx += weights[i]! * ex * ex;
+    syy += weights[i]! * ey * ey;
+    sxy += weights[i]! * ex * ey;
+  }
+  const th = 0.5 * Math.atan2(2 * sxy, sxx - syy);
+  return { px: mx, py: my, dx: Math.cos(th), dy: Math.sin(th) };
+}
+
+function intersect(a: Line, b: Line): Vec2 | null {
+  const den = a.dx * b.dy - a.dy * b.dx;
+  if (Math.abs(den) < 1e-9) return null;
+  const s = ((b.px - a.px) * b.dy - (b.py - a.py) * b.dx) / den;
+  return { x: a.px + s * a.dx, y: a.py + s * a.dy };
+}
+
+interface SideFit {
+  line: Line;
+  residual: number;
+  support: number;
+}
+
+/**
+ * Refines the side from p to q: samples the middle part (trim at each end), searches +/- `search` px
+ * along the normal for the strongest gradient across the side, sub-pixel by a parabola, then fits a
+ * line with two rounds of outlier rejection.
+ */
+function refineSide(g: Gray, p: Vec2, q: Vec2, search: number, trim: number): SideFit | null {
+  const len = Math.hypot(q.x - p.x, q.y - p.y);
+  if (len < 8) return null;
+  const ux = (q.x - p.x) / len;
+  const uy = (q.y - p.y) / len;
+  const nx = -uy;
+  const ny = ux;
+  const n = Math.max(8, Math.floor(len * (1 - 2 * trim)));
+  const pts: Vec2[] = [];
+  const w: number[] = [];
+  const step = 0.5;
+  const m = Math.ceil(search / step);
+  const prof = new Float64Array(2 * m + 3);
+  let strongest = 0;
+  const found: { x: number; y: number; mag: number }[] = [];
+  for (let k = 0; k < n; k++) {
+    const s = len * (trim + ((1 - 2 * trim) * (k + 0.5)) / n);
+    const bx = p.x + ux * s;
+    const by = p.y + uy * s;
+    // Profile along the normal; derivative by central differences at half-pixel steps.
+    let ok = true;
+    for (let j = 0; j < prof.length; j++) {
+      const o = (j - m - 1) * step;
+      const v = sample(g, bx + nx * o, by + ny * o);
+      if (Number.isNaN(v)) {
+        ok = false;
+        break;
+      }
+      prof[j] = v;
+    }
+    if (!ok) continue;
+    let best = -1;
+    let bestMag = 0;
+    const der = (j: number): number => Math.abs(prof[j + 1]! - prof[j - 1]!);
+    for (let j = 1; j < prof.length - 1; j++) {
+      const d = der(j);
+      if (d > bestMag) {
+        bestMag = d;
+        best = j;
+      }
+    }
+    if (best < 2 || best > prof.length - 3) continue;
+    const a = der(best - 1);
+    const b = der(best);
+    const c = der(best + 1);
+    const den = a - 2 * b + c;
+    const off = den < 0 ? (0.5 * (a - c)) / den : 0;
+    const o = (best - m - 1 + off) * step;
+    found.push({ x: bx + nx * o, y: by + ny * o, mag: b });
+    strongest = Math.max(strongest, b);
+  }
+  // Keep points with at least a third of the median strength (weak: occluded by fingers, or no edge).
+  if (found.length < 6) return null;
+  const mags = found.map((f) => f.mag).sort((x, y) => x - y);
+  const med = mags[mags.length >> 1]!;
+  for (const f of found) {
+    if (f.mag >= med / 3) {
+      pts.push({ x: f.x, y: f.y });
+      w.push(1);
+    }
+  }
+  let line = fitLineTLS(pts, w);
+  if (!line) return null;
+  let residual = 0;
+  for (let round = 0; round < 3; round++) {
+    const dist = pts.map((pt) => Math.abs((pt.x - line!.px) * -line!.dy + (pt.y - line!.py) * line!.dx));
+    const sorted = dist.filter((_, i) => w[i]! > 0).sort((x, y) => x - y);
+    const mad = sorted[sorted.length >> 1]! * 1.4826 + 0.05;
+    const lim = Math.max(0.3, 2.5 * mad);
+    for (let i = 0; i < pts.length; i++) w[i] = dist[i]! <= lim ? 1 : 0;
+    const next = fitLineTLS(pts, w);
+    if (!next) return null;
+    line = next;
+    let ss = 0;
+    let cnt = 0;
+    for (let i = 0; i < pts.length; i++) {
+      if (!w[i]) continue;
+      const d = (pts[i]!.x - line.px) * -line.dy + (pts[i]!.y - line.py) * line.dx;
+      ss += d * d;
+      cnt++;
+    }
+    residual = Math.sqrt(ss / Math.max(1, cnt));
+  }
+  const inliers = w.reduce((a, v) => a + v, 0);
+  return { line, residual, support: inliers / n };
+}
+
+function refineQuad(g: Gray, quad: CardQuad): { corners: CardQuad; residual: number; support: number } | null {
+  let cur = quad;
+  let res = 0;
+  let sup = 0;
+  for (let pass = 0; pass < 3; pass++) {
+    const lines: Line[] = [];
+    let rs = 0;
+    let ss = 0;
+    const size = Math.min(
+      Math.hypot(cur[1].x - cur[0].x, cur[1].y - cur[0].y),
+      Math.hypot(cur[2].x - cur[1].x, cur[2].y - cur[1].y),
+    );
+    // Corner radius 3.18 mm is 5.9 % of the short side: trim 12 % of every side at each end.
+    const search = pass === 0 ? Math.max(3, Math.min(6, size * 0.06)) : 2;
+    for (let i = 0; i < 4; i++) {
+      const fit = refineSide(g, cur[i]!, cur[(i + 1) % 4]!, search, 0.12);
+      if (!fit) return null;
+      lines.push(fit.line);
+      rs += fit.residual * fit.residual;
+      ss += fit.support;
+    }
+    const next: Vec2[] = [];
+    for (let i = 0; i < 4; i++) {
+      const c = intersect(lines[(i + 3) % 4]!, lines[i]!);
+      if (!c) return null;
+      next.push(c);
+    }
+    let moved = 0;
+    for (let i = 0; i < 4; i++) moved = Math.max(moved, Math.hypot(next[i]!.x - cur[i]!.x, next[i]!.y - cur[i]!.y));
+    if (moved > size * 0.25) return null;
+    cur = next as CardQuad;
+    res = Math.sqrt(rs / 4);
+    sup = ss / 4;
+    if (moved < 0.01) break;
+  }
+  return { corners: cur, residual: res, support: sup };
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+function quadArea(q: readonly Vec2[]): number {
+  let a = 0;
+  for (let i = 0; i < q.length; i++) {
+    const p = q[i]!;
+    const r = q[(i + 1) % q.length]!;
+    a += p.x * r.y - r.x * p.y;
+  }
+  return Math.abs(a) / 2;
+}
+
+/** Detects the card with an opencv.js instance already loaded (synchronous). */
+export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDetectOptions = {}): CardDetectResult {
+  const W = image.width;
+  const H = image.height;
+  if (!(image.data instanceof Uint8ClampedArray) || image.data.length < W * H * 4 || W < 16 || H < 16) {
+    throw new TryOnError('invalid-argument', 'card-detect: expected an RGBA ImageData-like image of at least 16x16');
+  }
+  const K: Intrinsics = options.intrinsics ?? { fx: W, fy: W, cx: W / 2, cy: H / 2, width: W, height: H };
+  const r = options.region ?? { x: 0, y: 0, width: W, height: H };
+  const rx = Math.max(0, Math.floor(r.x));
+  const ry = Math.max(0, Math.floor(r.y));
+  const rw = Math.min(W - rx, Math.ceil(r.width));
+  const rh = Math.min(H - ry, Math.ceil(r.height));
+  if (rw < 16 || rh < 16) return { corners: null, confidence: 0, reason: 'The search region is empty or too small.' };
+  const tol = options.aspectTolerance ?? 0.12;
+  const minArea = (options.minAreaFraction ?? 0.003) * rw * rh;
+  const maxArea = (options.maxAreaFraction ?? 0.6) * rw * rh;
+
+  const mats: { delete(): void }[] = [];
+  const keep = <T extends { delete(): void }>(m: T): T => {
+    mats.push(m);
+    return m;
+  };
+  try {
+    const rgba = keep(cv.matFromImageData({ data: image.data, width: W, height: H }));
+    const rect = new cv.Rect(rx, ry, rw, rh);
+    const roi = keep(rgba.roi(rect));
+    const gray = keep(new cv.Mat());
+    cv.cvtColor(roi, gray, cv.COLOR_RGBA2GRAY);
+    const blurred = keep(new cv.Mat());
+    cv.GaussianBlur(gray, blurred, new cv.Size(5, 5), 0, 0, cv.BORDER_DEFAULT);
+    const edges = keep(new cv.Mat());
+    cv.Canny(blurred, edges, options.cannyLow ?? 30, options.cannyHigh ?? 90, 3, true);
+    const kernel = keep(cv.getStructuringElement(cv.MORPH_RECT, new cv.Size(3, 3)));
+    cv.dilate(edges, edges, kernel);
+    const contours = keep(new cv.MatVector());
+    const hierarchy = keep(new cv.Mat());
+    cv.findContours(edges, contours, hierarchy, cv.RETR_LIST, cv.CHAIN_APPROX_SIMPLE);
+
+    // Lightly smoothed float copy for the sub-pixel step (sigma 1 px).
+    const fine = keep(new cv.Mat());
+    cv.GaussianBlur(gray, fine, new cv.Size(5, 5), 1, 1, cv.BORDER_DEFAULT);
+    const g: Gray = { data: Float32Array.from(fine.data as Uint8Array), width: rw, height: rh };
+
+    interface Cand {
+      quad: CardQuad;
+      aspectErr: number;
+      area: number;
+    }
+    const cands: Cand[] = [];
+    let quads = 0;
+    const n = contours.size();
+    for (let i = 0; i < n; i++) {
+      const c = contours.get(i);
+      try {
+        const area = Math.abs(cv.contourArea(c));
+        if (area < minArea * 0.7 || area > maxArea * 1.3) continue;
+        const hull = new cv.Mat();
+        const approx = new cv.Mat();
+        try {
+          cv.convexHull(c, hull, false, true);
+          const peri = cv.arcLength(hull, true);
+          for (const eps of [0.02, 0.035, 0.05]) {
+            cv.approxPolyDP(hull, approx, eps * peri, true);
+            if (approx.rows === 4) break;
+          }
+          if (approx.rows !== 4 || !cv.isContourConvex(approx)) continue;
+          quads++;
+          const d = approx.data32S as Int32Array;
+          const quad = orderCorners([0, 1, 2, 3].map((k) => ({ x: d[2 * k]!, y: d[2 * k + 1]! })));
+          const qa = quadArea(quad);
+          if (qa < minArea || qa > maxArea) continue;
+          const full = quad.map((p) => ({ x: p.x + rx, y: p.y + ry }));
+          const aspect = rectangleAspect(full, K);
+          const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
+          if (!(aspectErr <= tol * 1.5)) continue;
+          cands.push({ quad, aspectErr, area: qa });
+        } finally {
+          hull.delete();
+          approx.delete();
+        }
+      } finally {
+        c.delete();
+      }
+    }
+    if (!cands.length) {
+      return {
+        corners: null,
+        confidence: 0,
+        reason: quads
+          ? 'No card-shaped rectangle found (aspect 85.6 x 54 mm): hold the whole card flat, facing the camera.'
+          : 'No card found: hold the card flat on your forehead, fully in view, against a contrasting background.',
+      };
+    }
+    let best: CardDetection | null = null;
+    for (const cand of cands) {
+      const ref = refineQuad(g, cand.quad);
+      if (!ref) continue;
+      const full = ref.corners.map((p) => ({ x: p.x + rx, y: p.y + ry })) as CardQuad;
+      const aspect = rectangleAspect(full, K);
+      const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
+      if (!(aspectErr <= tol)) continue;
+      const confidence =
+        Math.min(1, ref.support / 0.9) * Math.exp(-((aspectErr / (tol / 2)) ** 2)) * Math.exp(-((ref.residual / 0.6) ** 2));
+      // Prefer confident, then larger quads (the outer border over a printed inner box).
+      const score = confidence * (1 + 0.2 * Math.sqrt(quadArea(full) / (rw * rh)));
+      const bestScore = best ? best.confidence * (1 + 0.2 * Math.sqrt(quadArea(best.corners) / (rw * rh))) : -1;
+      if (score > bestScore) {
+        best = { corners: full, confidence, aspect, edgeResidualPx: ref.residual, edgeSupport: ref.support };
+      }
+    }
+    if (!best) {
+      return {
+        corners: null,
+        confidence: 0,
+        reason: 'The card edges could not be located precisely: hold the card still, fully in view, without covering its edges.',
+      };
+    }
+    return best;
+  } finally {
+    for (const m of mats.reverse()) m.delete();
+  }
+}
+
+/** Loads opencv.js if needed (`options.cv` or `loadOpenCV(options.openCVUrl)`) and detects the card. */
+export async function detectCard(image: ImageLike, options: CardDetectOptions = {}): Promise<CardDetectResult> {
+  const cv = options.cv ?? (await loadOpenCV(options.openCVUrl));
+  return detectCardWithCv(cv, image, options);
+}
