@@ -1,0 +1,438 @@
+/**
+ * Camera intrinsics from a waved open hand: `solveIntrinsics(views, imageSize, options)`.
+ *
+ * Two methods: 'bundle' (default; rigid-hand bundle adjustment with per-frame articulation, pure
+ * TypeScript, no OpenCV) and 'planar' (the seed paper's method: each hand flattened onto its plane, Zhang's
+ * calibration through opencv.js, loaded lazily). See docs/calibration-solver.md.
+ */
+import { TryOnError } from '../core/errors.js';
+import type { Vec2, Vec3 } from '../math/types.js';
+import { bundleAdjust, type BundleData, type BundleOptions, type BundleResult, type BundleState } from './bundle-adjust.js';
+import {
+  allFinite,
+  DEFAULT_OPENNESS_THRESHOLD,
+  DEFAULT_PLANARITY_THRESHOLD,
+  fitPlane,
+  HAND_LANDMARKS,
+  openness,
+  planarity,
+} from './hand-geometry.js';
+import { kabsch, mat3Apply, mat3Mul, mat3Transpose, normalize, rotationToRodrigues, type Mat3, type V3 } from './linalg.js';
+import { loadOpenCV as defaultLoadOpenCV } from './opencv.js';
+import { calibratePlanarOpenCV, closedFormFocal, homography, planarTarget, poseFromHomography } from './planar.js';
+
+export interface HandView {
+  /** The 21 MediaPipe hand landmarks in pixels of the image. */
+  landmarks: readonly Vec2[];
+  /** The 21 MediaPipe world landmarks, in metres, hand-centred (as MediaPipe gives them). */
+  worldLandmarks: readonly Vec3[];
+}
+
+export interface ImageSize {
+  width: number;
+  height: number;
+}
+
+export type CalibrationMethod = 'bundle' | 'planar';
+
+/** Stable reasons for a rejected view. */
+export type ViewRejectionReason =
+  /** Fewer than 21 image or world landmarks. */
+  | 'missing-landmarks'
+  /** A landmark coordinate is NaN or infinite. */
+  | 'non-finite-landmarks'
+  /** The hand is not flat enough (planarity above `planarityThreshold`). */
+  | 'not-planar'
+  /** The fingers are not extended (openness below `opennessThreshold`). */
+  | 'not-open'
+  /** 'bundle' only: the view's reprojection error is far above the others' (motion blur, mistracking). */
+  | 'reprojection-outlier';
+
+export interface RejectedView {
+  index: number;
+  reason: ViewRejectionReason;
+}
+
+export interface IntrinsicsSolution {
+  fx: number;
+  fy: number;
+  cx: number;
+  cy: number;
+  /** OpenCV order [k1, k2, p1, p2, k3]; zeros for 'bundle' (a pinhole model). */
+  distortion: number[];
+  /** RMS reprojection error, px (for 'bundle': of the shared rigid shape, articulation included in the error). */
+  rms: number;
+  /** Standard deviation of fx, px, from the Jacobian at the solution. */
+  fxStd: number;
+  /** Number of views used by the final solve. */
+  usedViews: number;
+  rejectedViews: RejectedView[];
+  method: CalibrationMethod;
+  /** Whether the principal point was estimated (true) or fixed (false). */
+  principalPointEstimated: boolean;
+}
+
+export interface SolveIntrinsicsOptions {
+  /** 'bundle' (default) or 'planar'. */
+  method?: CalibrationMethod;
+  /** Loads opencv.js for 'planar'. Default: `loadOpenCV(openCVUrl)` from ./opencv.ts. Never called by 'bundle'. */
+  loadOpenCV?: () => Promise<unknown>;
+  /** Browser URL of an ES module exporting `loadOpenCV` (for the default loader). Default: none. */
+  openCVUrl?: string;
+  /**
+   * Principal point: true = estimate it, false = fix it (at `principalPoint`), 'auto' (default) = estimate it
+   * and keep the estimate only when its std is below `principalPointMaxStd` of the image size and it lies in
+   * the central 20 % of the image; otherwise fix it. For 'planar', 'auto' means estimate (the paper).
+   */
+  estimatePrincipalPoint?: 'auto' | boolean;
+  /** Principal point used when it is fixed. Default: the image centre. */
+  principalPoint?: Vec2;
+  /** 'auto' keeps an estimated principal point only when its std is below this fraction of max(width, height). Default 0.01. */
+  principalPointMaxStd?: number;
+  /** Fewest usable views. Default 6. */
+  minViews?: number;
+  /** Smallest RMS angle (deg) of the hand-plane normals about their mean. Default 8. */
+  minTiltDeg?: number;
+  /** Planarity rejection threshold (RMS distance to plane over palm length). Default 0.12. */
+  planarityThreshold?: number;
+  /** Openness rejection threshold (mean finger straightness, 1 = straight). Default 0.85. */
+  opennessThreshold?: number;
+  /** 'bundle': landmark noise, px. Default 2. */
+  pixelNoise?: number;
+  /** 'bundle': std of the shape prior around the tracker's mean world landmarks, mm. Default 8. */
+  shapePriorMm?: number;
+  /** 'bundle': per-landmark articulation std (21 values), mm. Default: 1.5 at wrist and MCPs up to 7-8 at the tips. */
+  articulationMm?: readonly number[];
+  /** 'bundle': horizontal field-of-view range of the coarse focal profile, degrees. Default [40, 110]. */
+  fovRangeDeg?: [number, number];
+  /** 'bundle': number of focal lengths in the coarse profile. Default 8 (plus the closed-form estimate). */
+  profileSteps?: number;
+  /** 'bundle': Huber threshold on the whitened residual (in stds). Default 2.5. */
+  huber?: number;
+  /** 'bundle': drop views whose reprojection RMS exceeds 3x the median and re-solve once. Default true. */
+  rejectOutliers?: boolean;
+  /**
+   * 'bundle': std (deg) of a prior tying each view's hand rotation to the orientation of the tracker's world
+   * landmarks (MediaPipe reports them rotated like the camera). 0 disables it. Default 10.
+   */
+  rotationPriorDeg?: number;
+  /** 'bundle': fx and fy estimated separately. Default false (fx = fy). */
+  separateFocal?: boolean;
+}
+
+/** Default articulation std per landmark, mm: tight at the palm, looser towards the fingertips. */
+export const DEFAULT_ARTICULATION_MM: readonly number[] = [
+  1.5, // wrist
+  2.5, 4, 6, 8, // thumb CMC, MCP, IP, tip
+  1.5, 3, 5, 7, // index
+  1.5, 3, 5, 7, // middle
+  1.5, 3, 5, 7, // ring
+  1.5, 3, 5, 7, // pinky
+];
+
+const DEG = Math.PI / 180;
+
+interface Prepared {
+  used: number[];
+  rejected: RejectedView[];
+  worldMm: Float64Array[];
+}
+
+function prepare(views: readonly HandView[], o: { planarity: number; openness: number }): Prepared {
+  const used: number[] = [];
+  const rejected: RejectedView[] = [];
+  const worldMm: Float64Array[] = [];
+  views.forEach((view, index) => {
+    const lm = view?.landmarks;
+    const wl = view?.worldLandmarks;
+    if (!lm || !wl || lm.length < HAND_LANDMARKS || wl.length < HAND_LANDMARKS) {
+      rejected.push({ index, reason: 'missing-landmarks' });
+      return;
+    }
+    if (!allFinite(lm as { x: number; y: number }[]) || !allFinite(wl as Vec3[])) {
+      rejected.push({ index, reason: 'non-finite-landmarks' });
+      return;
+    }
+    const mm = wl.slice(0, HAND_LANDMARKS).map((p) => ({ x: p.x * 1000, y: p.y * 1000, z: p.z * 1000 }));
+    if (!(planarity(mm) <= o.planarity)) {
+      rejected.push({ index, reason: 'not-planar' });
+      return;
+    }
+    if (!(openness(mm) >= o.openness)) {
+      rejected.push({ index, reason: 'not-open' });
+      return;
+    }
+    used.push(index);
+    const a = new Float64Array(HAND_LANDMARKS * 3);
+    mm.forEach((p, i) => a.set([p.x, p.y, p.z], i * 3));
+    worldMm.push(a);
+  });
+  return { used, rejected, worldMm };
+}
+
+/** Procrustes mean of the views' world landmarks, in the canonical frame of its plane (z = normal). */
+function meanShape(worldMm: readonly Float64Array[]): { shape: Float64Array; rotations: Mat3[] } {
+  const n = HAND_LANDMARKS;
+  let ref = Float64Array.from(worldMm[0]!);
+  let rotations: Mat3[] = [];
+  for (let iter = 0; iter < 3; iter++) {
+    const acc = new Float64Array(n * 3);
+    rotations = [];
+    for (const w of worldMm) {
+      const { r, t } = kabsch(w, ref, n); // world -> ref
+      rotations.push(r);
+      for (let i = 0; i < n; i++) {
+        const p = mat3Apply(r, w, i * 3);
+        for (let k = 0; k < 3; k++) acc[i * 3 + k]! += (p[k]! + t[k]!) / worldMm.length;
+      }
+    }
+    ref = acc;
+  }
+  // Canonical frame: centroid origin, plane axes (u, v, normal).
+  const pl = fitPlane(ref);
+  const shape = new Float64Array(n * 3);
+  for (let i = 0; i < n; i++) {
+    const d = [ref[i * 3]! - pl.centroid[0], ref[i * 3 + 1]! - pl.centroid[1], ref[i * 3 + 2]! - pl.centroid[2]];
+    const axes = [pl.u, pl.v, pl.normal];
+    for (let k = 0; k < 3; k++) shape[i * 3 + k] = d[0]! * axes[k]![0] + d[1]! * axes[k]![1] + d[2]! * axes[k]![2];
+  }
+  // Rotation canonical -> each view's world frame: world = R_v^T (ref) and ref = B^T canonical.
+  const b: Mat3 = [pl.u[0], pl.v[0], pl.normal[0], pl.u[1], pl.v[1], pl.normal[1], pl.u[2], pl.v[2], pl.normal[2]];
+  const out = rotations.map((r) => {
+    // R_v maps world -> ref; inverse is R_v^T. canonical -> ref is b (columns u, v, n).
+    const rt: Mat3 = [r[0]!, r[3]!, r[6]!, r[1]!, r[4]!, r[7]!, r[2]!, r[5]!, r[8]!];
+    const m = new Array<number>(9).fill(0);
+    for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) for (let k = 0; k < 3; k++) m[i * 3 + j]! += rt[i * 3 + k]! * b[k * 3 + j]!;
+    return m;
+  });
+  return { shape, rotations: out };
+}
+
+/** RMS angle (deg) of unit normals about their mean direction. */
+export function tiltSpreadDeg(normals: readonly V3[]): number {
+  const m = normalize(normals.reduce<V3>((a, n) => [a[0] + n[0], a[1] + n[1], a[2] + n[2]], [0, 0, 0]));
+  let s = 0;
+  for (const n of normals) {
+    const c = Math.max(-1, Math.min(1, n[0] * m[0] + n[1] * m[1] + n[2] * m[2]));
+    s += Math.acos(c) ** 2;
+  }
+  return Math.sqrt(s / Math.max(1, normals.length)) / DEG;
+}
+
+function degenerateTooFew(usable: number, min: number, rejected: RejectedView[]): TryOnError {
+  const why = rejected.length ? ` (${rejected.length} rejected: ${summarise(rejected)})` : '';
+  return new TryOnError(
+    'calibration-degenerate',
+    `Calibration needs at least ${min} usable views of the open hand, got ${usable}${why}. Keep the hand open and flat and wave it slowly across the camera, tilting it left, right, up and down.`,
+  );
+}
+
+function degenerateTilt(spread: number, min: number): TryOnError {
+  return new TryOnError(
+    'calibration-degenerate',
+    `The hand stayed too square to the camera (tilt spread ${spread.toFixed(1)} deg, need ${min} deg): the focal length cannot be measured. Tilt the open hand by 20-40 degrees left, right, up and down while waving.`,
+  );
+}
+
+function summarise(rejected: readonly RejectedView[]): string {
+  const counts = new Map<string, number>();
+  for (const r of rejected) counts.set(r.reason, (counts.get(r.reason) ?? 0) + 1);
+  return [...counts].map(([k, v]) => `${v} ${k}`).join(', ');
+}
+
+/** Solves the camera intrinsics from views of a waved open hand. Rejects with TryOnError('calibration-degenerate'). */
+export async function solveIntrinsics(
+  views: readonly HandView[],
+  imageSize: ImageSize,
+  options: SolveIntrinsicsOptions = {},
+): Promise<IntrinsicsSolution> {
+  if (!imageSize || !(imageSize.width > 0) || !(imageSize.height > 0)) {
+    throw new TryOnError('invalid-argument', 'imageSize must have a positive width and height in pixels.');
+  }
+  if (!Array.isArray(views)) throw new TryOnError('invalid-argument', 'views must be an array of hand views.');
+  const method = options.method ?? 'bundle';
+  const minViews = options.minViews ?? 6;
+  const minTilt = options.minTiltDeg ?? 8;
+  const prep = prepare(views, {
+    planarity: options.planarityThreshold ?? DEFAULT_PLANARITY_THRESHOLD,
+    openness: options.opennessThreshold ?? DEFAULT_OPENNESS_THRESHOLD,
+  });
+  if (prep.used.length < minViews) throw degenerateTooFew(prep.used.length, minViews, prep.rejected);
+  const { shape, rotations } = meanShape(prep.worldMm);
+  const spread = tiltSpreadDeg(rotations.map((r) => [r[2]!, r[5]!, r[8]!] as V3));
+  if (spread < minTilt) throw degenerateTilt(spread, minTilt);
+  const images = prep.used.map((i) => views[i]!.landmarks.slice(0, HAND_LANDMARKS));
+  if (method === 'planar') return solvePlanar(prep, images, imageSize, options);
+  if (method !== 'bundle') throw new TryOnError('invalid-argument', `Unknown calibration method '${String(method)}'.`);
+  return solveBundle(prep, shape, rotations, images, imageSize, options, minViews, minTilt);
+}
+
+async function solvePlanar(
+  prep: Prepared,
+  images: (readonly Vec2[])[],
+  imageSize: ImageSize,
+  options: SolveIntrinsicsOptions,
+): Promise<IntrinsicsSolution> {
+  const load = options.loadOpenCV ?? (() => defaultLoadOpenCV(options.openCVUrl));
+  const cv = await load();
+  const targets = prep.worldMm.map((w) => {
+    const pts: Vec3[] = [];
+    for (let i = 0; i < HAND_LANDMARKS; i++) pts.push({ x: w[i * 3]!, y: w[i * 3 + 1]!, z: w[i * 3 + 2]! });
+    return planarTarget(pts).xy;
+  });
+  const fix = options.estimatePrincipalPoint === false;
+  let r;
+  try {
+    r = calibratePlanarOpenCV(cv, targets, images, imageSize, fix);
+  } catch (err) {
+    throw new TryOnError('calibration-degenerate', 'OpenCV could not calibrate from these views: wave the open hand with more tilt.', { cause: err });
+  }
+  if (!(r.fx > 0) || !Number.isFinite(r.fx)) {
+    throw new TryOnError('calibration-degenerate', 'The planar calibration did not converge: wave the open hand with more tilt.');
+  }
+  return {
+    fx: r.fx,
+    fy: r.fy,
+    cx: r.cx,
+    cy: r.cy,
+    distortion: r.distortion,
+    rms: r.rms,
+    fxStd: r.fxStd,
+    usedViews: prep.used.length,
+    rejectedViews: prep.rejected.slice().sort((a, b) => a.index - b.index),
+    method: 'planar',
+    principalPointEstimated: !fix,
+  };
+}
+
+function solveBundle(
+  prep: Prepared,
+  shape: Float64Array,
+  rotationsIn: Mat3[],
+  images: (readonly Vec2[])[],
+  imageSize: ImageSize,
+  options: SolveIntrinsicsOptions,
+  minViews: number,
+  minTilt: number,
+): IntrinsicsSolution {
+  const { width, height } = imageSize;
+  const c0 = options.principalPoint ?? { x: width / 2, y: height / 2 };
+  const ppMode = options.estimatePrincipalPoint ?? 'auto';
+  const ppMaxStd = (options.principalPointMaxStd ?? 0.01) * Math.max(width, height);
+  const base: BundleOptions = {
+    pixelNoise: options.pixelNoise ?? 2,
+    shapePriorMm: options.shapePriorMm ?? 8,
+    articulationMm: options.articulationMm ?? DEFAULT_ARTICULATION_MM,
+    huber: options.huber ?? 2.5,
+    estimateFocal: true,
+    shareFocal: !options.separateFocal,
+    estimatePrincipalPoint: false,
+    estimateShape: true,
+    maxIterations: 60,
+    rotationPriorDeg: options.rotationPriorDeg ?? 10,
+  };
+  if (base.articulationMm.length < HAND_LANDMARKS) throw new TryOnError('invalid-argument', 'articulationMm needs 21 values.');
+  let idx = prep.used.slice();
+  let imgs = images.map((lm) => Float64Array.from(lm.flatMap((p) => [p.x, p.y])));
+  const rejected = prep.rejected.slice();
+
+  const planeXY = new Float64Array(HAND_LANDMARKS * 2);
+  for (let i = 0; i < HAND_LANDMARKS; i++) {
+    planeXY[i * 2] = shape[i * 3]!;
+    planeXY[i * 2 + 1] = shape[i * 3 + 1]!;
+  }
+  let hs = imgs.map((im) => homography(planeXY, im, HAND_LANDMARKS));
+  if (hs.some((h) => !h)) throw new TryOnError('calibration-degenerate', 'A view has collinear landmarks: keep the hand open.');
+
+  const initAt = (f: number, hsNow: number[][]): BundleState => ({
+    fx: f,
+    fy: f,
+    cx: c0.x,
+    cy: c0.y,
+    shape: Float64Array.from(shape),
+    poses: hsNow.map((h, j) => {
+      const p = poseFromHomography(h, f, f, c0.x, c0.y);
+      // Planar pose ambiguity: when the homography's rotation disagrees with the tracker's, take the tracker's.
+      const d = rotationToRodrigues(mat3Mul(mat3Transpose(rots[j]!), p.r));
+      if (base.rotationPriorDeg && Math.hypot(d[0], d[1], d[2]) > 30 * DEG) p.r = rots[j]!.slice();
+      return p;
+    }),
+  });
+  let rots = rotationsIn.slice();
+  let data: BundleData = { image: imgs, shapePrior: shape, rotationPrior: rots };
+
+  // Coarse profile over f (fixed f, free poses and shape), then refine the best.
+  const [fovLo, fovHi] = options.fovRangeDeg ?? [40, 110];
+  const fMax = width / 2 / Math.tan((fovLo * DEG) / 2);
+  const fMin = width / 2 / Math.tan((fovHi * DEG) / 2);
+  const steps = Math.max(2, options.profileSteps ?? 8);
+  const candidates: number[] = [];
+  for (let k = 0; k < steps; k++) candidates.push(fMin * Math.pow(fMax / fMin, k / (steps - 1)));
+  const fClosed = closedFormFocal(hs as number[][], c0.x, c0.y);
+  if (Number.isFinite(fClosed) && fClosed > fMin * 0.8 && fClosed < fMax * 1.25) candidates.push(fClosed);
+  let best: BundleResult | null = null;
+  for (const f of candidates) {
+    const r = bundleAdjust(initAt(f, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
+    if (Number.isFinite(r.cost) && (!best || r.cost < best.cost)) best = r;
+  }
+  if (!best) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
+  let sol = bundleAdjust(best.state, data, base);
+
+  // Outlier views: reprojection RMS far above the median.
+  if (options.rejectOutliers ?? true) {
+    const sorted = sol.viewRms.slice().sort((a, b) => a - b);
+    const med = sorted[Math.floor(sorted.length / 2)]!;
+    const limit = Math.max(3 * med, 3 * base.pixelNoise);
+    const keep = sol.viewRms.map((e) => e <= limit);
+    if (keep.some((k) => !k)) {
+      keep.forEach((k, j) => { if (!k) rejected.push({ index: idx[j]!, reason: 'reprojection-outlier' }); });
+      idx = idx.filter((_, j) => keep[j]);
+      if (idx.length < minViews) throw degenerateTooFew(idx.length, minViews, rejected);
+      imgs = imgs.filter((_, j) => keep[j]);
+      hs = hs.filter((_, j) => keep[j]);
+      rots = rots.filter((_, j) => keep[j]);
+      data = { image: imgs, shapePrior: shape, rotationPrior: rots };
+      const st = { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) };
+      sol = bundleAdjust(st, data, base);
+    }
+  }
+
+  // Principal point.
+  let ppEstimated = false;
+  if (ppMode !== false) {
+    const withPP = bundleAdjust(sol.state, data, { ...base, estimatePrincipalPoint: true });
+    const names = withPP.intrinsicsNames;
+    const cov = withPP.intrinsicsCov;
+    const ic = names.indexOf('cx');
+    const n = names.length;
+    const sx = cov ? Math.sqrt(cov[ic * n + ic]!) : Infinity;
+    const sy = cov ? Math.sqrt(cov[(ic + 1) * n + ic + 1]!) : Infinity;
+    const inside = Math.abs(withPP.state.cx - width / 2) < 0.1 * width && Math.abs(withPP.state.cy - height / 2) < 0.1 * height;
+    if (ppMode === true || (Math.max(sx, sy) < ppMaxStd && inside)) {
+      sol = withPP;
+      ppEstimated = true;
+    }
+  }
+
+  // Tilt check on the solved poses (the tracker's 3D orientation can be unreliable).
+  const spread = tiltSpreadDeg(sol.state.poses.map((p) => [p.r[2]!, p.r[5]!, p.r[8]!] as V3));
+  if (spread < minTilt) throw degenerateTilt(spread, minTilt);
+  if (!(sol.state.fx > 0) || !Number.isFinite(sol.state.fx)) {
+    throw new TryOnError('calibration-degenerate', 'The focal length did not converge: wave the open hand with more tilt.');
+  }
+  const cov = sol.intrinsicsCov;
+  const fxStd = cov ? Math.sqrt(Math.max(0, cov[0]!)) : Infinity;
+  return {
+    fx: sol.state.fx,
+    fy: sol.state.fy,
+    cx: sol.state.cx,
+    cy: sol.state.cy,
+    distortion: [0, 0, 0, 0, 0],
+    rms: sol.rms,
+    fxStd,
+    usedViews: idx.length,
+    rejectedViews: rejected.sort((a, b) => a.index - b.index),
+    method: 'bundle',
+    principalPointEstimated: ppEstimated,
+  };
+}
