@@ -129,8 +129,10 @@ export interface PlanarCalibrationResult {
 
 /**
  * Zhang's calibration (OpenCV `calibrateCameraExtended`) on per-view planar targets: each view's hand,
- * flattened onto its own best-fit plane, is its own target. Flags: tangential distortion and k3 fixed at 0,
- * fx = fy (aspect ratio fixed at 1), principal point estimated unless `fixPrincipalPoint`.
+ * flattened onto its own best-fit plane, is its own target. Flags: CALIB_FIX_ASPECT_RATIO (fx = fy),
+ * CALIB_ZERO_TANGENT_DIST, CALIB_FIX_K3 and, unless `estimateDistortion`, CALIB_FIX_K1 | CALIB_FIX_K2 (with
+ * 21 noisy points per view free k1/k2 run away: k2 ~ 20 on the synthetic sets); principal point estimated
+ * unless `fixPrincipalPoint`.
  * Every Mat created here is freed, also on error.
  */
 export function calibratePlanarOpenCV(
@@ -139,6 +141,7 @@ export function calibratePlanarOpenCV(
   images: readonly (readonly Vec2[])[],
   imageSize: { width: number; height: number },
   fixPrincipalPoint: boolean,
+  estimateDistortion = false,
 ): PlanarCalibrationResult {
   const mats: { delete(): void }[] = [];
   const track = <T extends { delete(): void }>(m: T): T => {
@@ -171,7 +174,7 @@ export function calibratePlanarOpenCV(
     const stdIntr = track(new cv.Mat());
     const stdExtr = track(new cv.Mat());
     const perView = track(new cv.Mat());
-    let flags = cv.CALIB_ZERO_TANGENT_DIST | cv.CALIB_FIX_K3 | cv.CALIB_FIX_ASPECT_RATIO;
+    let flags = cv.CALIB_ZERO_TANGENT_DIST | cv.CALIB_FIX_ASPECT_RATIO | (estimateDistortion ? cv.CALIB_FIX_K3 : cv.CALIB_FIX_K1 | cv.CALIB_FIX_K2 | cv.CALIB_FIX_K3);
     if (fixPrincipalPoint) flags |= cv.CALIB_FIX_PRINCIPAL_POINT;
     const criteria = new cv.TermCriteria(cv.TermCriteria_COUNT + cv.TermCriteria_EPS, 100, 1e-9);
     const size = new cv.Size(imageSize.width, imageSize.height);
@@ -184,7 +187,9 @@ export function calibratePlanarOpenCV(
     const k = cameraMatrix.data64F as Float64Array;
     const d = Array.from(distCoeffs.data64F as Float64Array);
     const sd = stdIntr.rows > 0 ? (stdIntr.data64F as Float64Array) : new Float64Array(4);
-    return { fx: k[0]!, fy: k[4]!, cx: k[2]!, cy: k[5]!, distortion: d, rms, fxStd: sd[0] ?? NaN };
+    // With CALIB_FIX_ASPECT_RATIO OpenCV optimises fy and derives fx = fy: its std sits at index 1.
+    const fxStd = sd[0]! > 0 ? sd[0]! : (sd[1] ?? NaN);
+    return { fx: k[0]!, fy: k[4]!, cx: k[2]!, cy: k[5]!, distortion: d, rms, fxStd };
   } finally {
     for (const m of mats.reverse()) {
       try { m.delete(); } catch { /* already freed */ }

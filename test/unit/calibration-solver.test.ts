@@ -1,0 +1,118 @@
+import { describe, expect, it } from '@jest/globals';
+import { TryOnError } from '../../src/core/errors.js';
+import { solveIntrinsics, type HandView } from '../../src/calibration/solve-intrinsics.js';
+import { syntheticCalibrationSet } from '../../src/calibration/synthetic-hands.js';
+
+async function rejection(p: Promise<unknown>): Promise<TryOnError> {
+  try {
+    await p;
+  } catch (e) {
+    return e as TryOnError;
+  }
+  throw new Error('expected a rejection');
+}
+
+describe('solveIntrinsics (bundle)', () => {
+  it.each([3, 10, 12, 21])('recovers fx within a few %% on synthetic set %i', async (seed) => {
+    const set = syntheticCalibrationSet({ seed });
+    const r = await solveIntrinsics(set.views, set.imageSize);
+    expect(r.method).toBe('bundle');
+    expect(Math.abs(r.fx / set.truth.fx - 1)).toBeLessThan(0.05);
+    expect(r.fy).toBeCloseTo(r.fx, 6);
+    expect(r.usedViews).toBeGreaterThanOrEqual(25);
+    expect(r.distortion).toEqual([0, 0, 0, 0, 0]);
+    expect(Number.isFinite(r.rms)).toBe(true);
+    expect(r.fxStd).toBeGreaterThan(0);
+    expect(r.fxStd / r.fx).toBeLessThan(0.1);
+  });
+
+  it('fxStd decreases with more views', async () => {
+    const set = syntheticCalibrationSet({ seed: 5, views: 40 });
+    const few = await solveIntrinsics(set.views.slice(0, 10), set.imageSize, { estimatePrincipalPoint: false });
+    const many = await solveIntrinsics(set.views, set.imageSize, { estimatePrincipalPoint: false });
+    expect(many.fxStd).toBeLessThan(few.fxStd);
+  });
+
+  it('is exact on noise-free rigid data', async () => {
+    const set = syntheticCalibrationSet({ seed: 2, pixelNoise: 0, worldNoiseMm: 0, articulation: 0, principalOffset: [0, 0] });
+    const r = await solveIntrinsics(set.views, set.imageSize, { estimatePrincipalPoint: false });
+    expect(Math.abs(r.fx / set.truth.fx - 1)).toBeLessThan(0.01);
+  });
+
+  it('rejects NaN and short views with reasons and keeps the rest', async () => {
+    const set = syntheticCalibrationSet({ seed: 4 });
+    const views: HandView[] = set.views.slice();
+    views[2] = { ...views[2]!, landmarks: views[2]!.landmarks.slice(0, 15) };
+    views[5] = { ...views[5]!, landmarks: views[5]!.landmarks.map((p, i) => (i === 8 ? { x: NaN, y: p.y } : p)) };
+    views[7] = { ...views[7]!, worldLandmarks: views[7]!.worldLandmarks.slice(0, 20) };
+    const r = await solveIntrinsics(views, set.imageSize);
+    const byIndex = new Map(r.rejectedViews.map((v) => [v.index, v.reason]));
+    expect(byIndex.get(2)).toBe('missing-landmarks');
+    expect(byIndex.get(5)).toBe('non-finite-landmarks');
+    expect(byIndex.get(7)).toBe('missing-landmarks');
+    expect(r.usedViews).toBeLessThanOrEqual(27);
+    expect(Math.abs(r.fx / set.truth.fx - 1)).toBeLessThan(0.06);
+  });
+
+  it('rejects a curled hand as not-open', async () => {
+    const set = syntheticCalibrationSet({ seed: 6 });
+    const views = set.views.slice();
+    // Fold the fingers of view 0: tips and DIPs pulled back to their MCPs.
+    const w = views[0]!.worldLandmarks.map((p) => ({ ...p }));
+    for (const [mcp, pip, dip, tip] of [[5, 6, 7, 8], [9, 10, 11, 12], [13, 14, 15, 16], [17, 18, 19, 20]] as const) {
+      w[dip] = { x: (w[mcp]!.x + w[pip]!.x) / 2, y: (w[mcp]!.y + w[pip]!.y) / 2, z: (w[mcp]!.z + w[pip]!.z) / 2 };
+      w[tip] = { ...w[mcp]! };
+    }
+    views[0] = { ...views[0]!, worldLandmarks: w };
+    const r = await solveIntrinsics(views, set.imageSize, { planarityThreshold: 1 });
+    expect(r.rejectedViews).toContainEqual({ index: 0, reason: 'not-open' });
+  });
+
+  it('rejects 3 views as calibration-degenerate', async () => {
+    const set = syntheticCalibrationSet({ seed: 7, views: 3 });
+    const e = await rejection(solveIntrinsics(set.views, set.imageSize));
+    expect(e).toBeInstanceOf(TryOnError);
+    expect(e.code).toBe('calibration-degenerate');
+    expect(e.message).toMatch(/at least 6/);
+  });
+
+  it('rejects a fronto-parallel set as calibration-degenerate', async () => {
+    const set = syntheticCalibrationSet({ seed: 8, tiltDeg: 0 });
+    const e = await rejection(solveIntrinsics(set.views, set.imageSize));
+    expect(e.code).toBe('calibration-degenerate');
+    expect(e.message).toMatch(/[Tt]ilt/);
+  });
+
+  it('rejects a bad image size as invalid-argument', async () => {
+    const e = await rejection(solveIntrinsics([], { width: 0, height: 480 }));
+    expect(e.code).toBe('invalid-argument');
+  });
+});
+
+describe('solveIntrinsics (planar, opencv.js in Node)', () => {
+  it('runs and returns a finite result', async () => {
+    const set = syntheticCalibrationSet({ seed: 3 });
+    const r = await solveIntrinsics(set.views, set.imageSize, { method: 'planar' });
+    expect(r.method).toBe('planar');
+    for (const k of ['fx', 'fy', 'cx', 'cy', 'rms', 'fxStd'] as const) expect(Number.isFinite(r[k])).toBe(true);
+    expect(r.fx).toBeGreaterThan(0);
+    expect(r.distortion).toHaveLength(5);
+  });
+
+  it('uses an injected loader', async () => {
+    const set = syntheticCalibrationSet({ seed: 3 });
+    let called = 0;
+    const { loadOpenCV } = await import('../../src/calibration/opencv.js');
+    const r = await solveIntrinsics(set.views, set.imageSize, {
+      method: 'planar',
+      estimatePrincipalPoint: false,
+      loadOpenCV: () => {
+        called++;
+        return loadOpenCV();
+      },
+    });
+    expect(called).toBe(1);
+    expect(r.principalPointEstimated).toBe(false);
+    expect(r.cx).toBeCloseTo(set.imageSize.width / 2 - 0.5, 0);
+  });
+});
