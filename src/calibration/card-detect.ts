@@ -47,6 +47,8 @@ export interface CardDetectOptions {
   /** Canny thresholds on the blurred gray image (default 30, 90). */
   cannyLow?: number;
   cannyHigh?: number;
+  /** Receives diagnostic lines (candidates, why each was rejected). */
+  debug?: (message: string) => void;
 }
 
 export type CardQuad = [Vec2, Vec2, Vec2, Vec2];
@@ -176,30 +178,31 @@ interface SideFit {
 }
 
 /**
- * Refines the side from p to q: samples the middle part (trim at each end), searches +/- `search` px
- * along the normal for the strongest gradient across the side, sub-pixel by a parabola, then fits a
- * line with two rounds of outlier rejection.
+ * Refines the side from p to q: samples the middle part (trim at each end); at each sample, every local
+ * maximum of the gradient across the side within +/- `search` px is a candidate (sub-pixel by a
+ * parabola). A line is chosen among candidates by a deterministic RANSAC that maximises the number of
+ * samples it explains (the card border runs along the whole side; printed bands, text and background
+ * texture do not), preferring the outermost of near-equal lines (`outward` is the unit normal pointing
+ * away from the card), then fitted by total least squares with outlier rejection.
  */
-function refineSide(g: Gray, p: Vec2, q: Vec2, search: number, trim: number): SideFit | null {
+function refineSide(g: Gray, p: Vec2, q: Vec2, search: number, trim: number, outward: Vec2): SideFit | null {
   const len = Math.hypot(q.x - p.x, q.y - p.y);
   if (len < 8) return null;
   const ux = (q.x - p.x) / len;
   const uy = (q.y - p.y) / len;
-  const nx = -uy;
-  const ny = ux;
+  const nx = outward.x;
+  const ny = outward.y;
   const n = Math.max(8, Math.floor(len * (1 - 2 * trim)));
-  const pts: Vec2[] = [];
-  const w: number[] = [];
   const step = 0.5;
   const m = Math.ceil(search / step);
   const prof = new Float64Array(2 * m + 3);
-  let strongest = 0;
-  const found: { x: number; y: number; mag: number }[] = [];
+  interface Hit { x: number; y: number; o: number; mag: number; k: number }
+  const hits: Hit[] = [];
+  let globalMax = 0;
   for (let k = 0; k < n; k++) {
     const s = len * (trim + ((1 - 2 * trim) * (k + 0.5)) / n);
     const bx = p.x + ux * s;
     const by = p.y + uy * s;
-    // Profile along the normal; derivative by central differences at half-pixel steps.
     let ok = true;
     for (let j = 0; j < prof.length; j++) {
       const o = (j - m - 1) * step;
@@ -211,35 +214,69 @@ function refineSide(g: Gray, p: Vec2, q: Vec2, search: number, trim: number): Si
       prof[j] = v;
     }
     if (!ok) continue;
-    let best = -1;
-    let bestMag = 0;
     const der = (j: number): number => Math.abs(prof[j + 1]! - prof[j - 1]!);
-    for (let j = 1; j < prof.length - 1; j++) {
+    let localMax = 0;
+    for (let j = 1; j < prof.length - 1; j++) localMax = Math.max(localMax, der(j));
+    for (let j = 2; j < prof.length - 2; j++) {
       const d = der(j);
-      if (d > bestMag) {
-        bestMag = d;
-        best = j;
+      if (d < 0.25 * localMax || d < der(j - 1) || d < der(j + 1) || d < 3) continue;
+      const a = der(j - 1);
+      const c = der(j + 1);
+      const den = a - 2 * d + c;
+      const off = den < 0 ? (0.5 * (a - c)) / den : 0;
+      const o = (j - m - 1 + off) * step;
+      hits.push({ x: bx + nx * o, y: by + ny * o, o, mag: d, k });
+      globalMax = Math.max(globalMax, d);
+    }
+  }
+  if (hits.length < 6) return null;
+  const strong = hits.filter((h) => h.mag >= 0.15 * globalMax);
+  // RANSAC over pairs of hits from samples far apart (deterministic LCG).
+  let seed = 12345;
+  const rnd = (N: number): number => {
+    seed = (Math.imul(seed, 1664525) + 1013904223) >>> 0;
+    return seed % N;
+  };
+  const inlierTol = 0.75;
+  let best: { score: number; o0: number; slope: number } | null = null;
+  const hyps: { score: number; o0: number; slope: number }[] = [];
+  for (let it = 0; it < 300; it++) {
+    const h1 = strong[rnd(strong.length)]!;
+    const h2 = strong[rnd(strong.length)]!;
+    if (Math.abs(h1.k - h2.k) < n / 4) continue;
+    // Line in side coordinates: o = o0 + slope * (k - h1.k).
+    const slope = (h2.o - h1.o) / (h2.k - h1.k);
+    if (Math.abs(slope * n) > 2 * search) continue;
+    const o0 = h1.o - slope * h1.k;
+    const seen = new Set<number>();
+    let score = 0;
+    for (const h of strong) {
+      if (seen.has(h.k)) continue;
+      if (Math.abs(h.o - (o0 + slope * h.k)) <= inlierTol) {
+        seen.add(h.k);
+        score += 1;
       }
     }
-    if (best < 2 || best > prof.length - 3) continue;
-    const a = der(best - 1);
-    const b = der(best);
-    const c = der(best + 1);
-    const den = a - 2 * b + c;
-    const off = den < 0 ? (0.5 * (a - c)) / den : 0;
-    const o = (best - m - 1 + off) * step;
-    found.push({ x: bx + nx * o, y: by + ny * o, mag: b });
-    strongest = Math.max(strongest, b);
+    const hyp = { score, o0, slope };
+    hyps.push(hyp);
+    if (!best || score > best.score) best = hyp;
   }
-  // Keep points with at least a third of the median strength (weak: occluded by fingers, or no edge).
-  if (found.length < 6) return null;
-  const mags = found.map((f) => f.mag).sort((x, y) => x - y);
-  const med = mags[mags.length >> 1]!;
-  for (const f of found) {
-    if (f.mag >= med / 3) {
-      pts.push({ x: f.x, y: f.y });
-      w.push(1);
-    }
+  if (!best || best.score < Math.max(6, 0.3 * n)) return null;
+  // Of the lines explaining nearly as many samples, take the outermost (at the side's middle).
+  for (const h of hyps) {
+    if (h.score >= 0.85 * best.score && h.o0 + h.slope * (n / 2) > best.o0 + best.slope * (n / 2) + inlierTol) best = h;
+  }
+  const pts: Vec2[] = [];
+  const w: number[] = [];
+  const byK = new Map<number, Hit>();
+  for (const h of hits) {
+    const d = Math.abs(h.o - (best.o0 + best.slope * h.k));
+    const prev = byK.get(h.k);
+    if (d <= 1.5 && (!prev || d < Math.abs(prev.o - (best.o0 + best.slope * prev.k)))) byK.set(h.k, h);
+  }
+  for (const h of byK.values()) {
+    pts.push({ x: h.x, y: h.y });
+    w.push(1);
   }
   let line = fitLineTLS(pts, w);
   if (!line) return null;
@@ -263,11 +300,15 @@ function refineSide(g: Gray, p: Vec2, q: Vec2, search: number, trim: number): Si
     }
     residual = Math.sqrt(ss / Math.max(1, cnt));
   }
-  const inliers = w.reduce((a, v) => a + v, 0);
+  const inliers = w.reduce((a2, v) => a2 + v, 0);
   return { line, residual, support: inliers / n };
 }
 
-function refineQuad(g: Gray, quad: CardQuad): { corners: CardQuad; residual: number; support: number } | null {
+function refineQuad(
+  g: Gray,
+  quad: CardQuad,
+  log?: (m: string) => void,
+): { corners: CardQuad; residual: number; support: number } | null {
   let cur = quad;
   let res = 0;
   let sup = 0;
@@ -280,10 +321,28 @@ function refineQuad(g: Gray, quad: CardQuad): { corners: CardQuad; residual: num
       Math.hypot(cur[2].x - cur[1].x, cur[2].y - cur[1].y),
     );
     // Corner radius 3.18 mm is 5.9 % of the short side: trim 12 % of every side at each end.
-    const search = pass === 0 ? Math.max(3, Math.min(6, size * 0.06)) : 2;
+    const search = pass === 0 ? Math.max(4, Math.min(7, size * 0.07)) : 2;
+    const ccx = (cur[0].x + cur[1].x + cur[2].x + cur[3].x) / 4;
+    const ccy = (cur[0].y + cur[1].y + cur[2].y + cur[3].y) / 4;
     for (let i = 0; i < 4; i++) {
-      const fit = refineSide(g, cur[i]!, cur[(i + 1) % 4]!, search, 0.12);
-      if (!fit) return null;
+      const p0 = cur[i]!;
+      const p1 = cur[(i + 1) % 4]!;
+      const mx = (p0.x + p1.x) / 2 - ccx;
+      const my = (p0.y + p1.y) / 2 - ccy;
+      let nx = -(p1.y - p0.y);
+      let ny = p1.x - p0.x;
+      const nl = Math.hypot(nx, ny);
+      nx /= nl;
+      ny /= nl;
+      if (nx * mx + ny * my < 0) {
+        nx = -nx;
+        ny = -ny;
+      }
+      const fit = refineSide(g, p0, p1, search, 0.12, { x: nx, y: ny });
+      if (!fit) {
+        log?.(`refine: side ${i} found too few edge points (pass ${pass})`);
+        return null;
+      }
       lines.push(fit.line);
       rs += fit.residual * fit.residual;
       ss += fit.support;
@@ -296,7 +355,10 @@ function refineQuad(g: Gray, quad: CardQuad): { corners: CardQuad; residual: num
     }
     let moved = 0;
     for (let i = 0; i < 4; i++) moved = Math.max(moved, Math.hypot(next[i]!.x - cur[i]!.x, next[i]!.y - cur[i]!.y));
-    if (moved > size * 0.25) return null;
+    if (moved > size * 0.25) {
+      log?.(`refine: corners moved ${moved.toFixed(1)} px (pass ${pass})`);
+      return null;
+    }
     cur = next as CardQuad;
     res = Math.sqrt(rs / 4);
     sup = ss / 4;
@@ -348,13 +410,41 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     cv.cvtColor(roi, gray, cv.COLOR_RGBA2GRAY);
     const blurred = keep(new cv.Mat());
     cv.GaussianBlur(gray, blurred, new cv.Size(5, 5), 0, 0, cv.BORDER_DEFAULT);
-    const edges = keep(new cv.Mat());
-    cv.Canny(blurred, edges, options.cannyLow ?? 30, options.cannyHigh ?? 90, 3, true);
     const kernel = keep(cv.getStructuringElement(cv.MORPH_RECT, new cv.Size(3, 3)));
-    cv.dilate(edges, edges, kernel);
+    const edges = keep(new cv.Mat());
     const contours = keep(new cv.MatVector());
     const hierarchy = keep(new cv.Mat());
-    cv.findContours(edges, contours, hierarchy, cv.RETR_LIST, cv.CHAIN_APPROX_SIMPLE);
+    const contourSets: number[][] = [];
+    // Several Canny thresholds: a card edge against a similar background (a bright window, light
+    // hair) is weak, and one weak side opens the contour.
+    const lo = options.cannyLow ?? 30;
+    const hi = options.cannyHigh ?? 90;
+    const blurred3 = keep(new cv.Mat());
+    cv.GaussianBlur(gray, blurred3, new cv.Size(3, 3), 0, 0, cv.BORDER_DEFAULT);
+    // (blur, threshold factor, dilate): the light blur without dilation keeps a small card's border apart
+    // from printing a few pixels inside it.
+    const passes: [unknown, number, boolean][] = [
+      [blurred, 1, true],
+      [blurred, 0.5, true],
+      [blurred, 0.25, true],
+      [blurred3, 1, false],
+      [blurred3, 0.5, false],
+    ];
+    for (const [src, f, dil] of passes) {
+      cv.Canny(src, edges, lo * f, hi * f, 3, true);
+      if (dil) cv.dilate(edges, edges, kernel);
+      cv.findContours(edges, contours, hierarchy, cv.RETR_LIST, cv.CHAIN_APPROX_SIMPLE);
+      const n = contours.size();
+      for (let i = 0; i < n; i++) {
+        const c = contours.get(i);
+        try {
+          const area = Math.abs(cv.contourArea(c));
+          if (area >= minArea * 0.7 && area <= maxArea * 1.3) contourSets.push(Array.from(c.data32S as Int32Array));
+        } finally {
+          c.delete();
+        }
+      }
+    }
 
     // Lightly smoothed float copy for the sub-pixel step (sigma 1 px).
     const fine = keep(new cv.Mat());
@@ -368,38 +458,34 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     }
     const cands: Cand[] = [];
     let quads = 0;
-    const n = contours.size();
-    for (let i = 0; i < n; i++) {
-      const c = contours.get(i);
+    for (const pts of contourSets) {
+      const c = cv.matFromArray(pts.length / 2, 1, cv.CV_32SC2, pts);
+      const hull = new cv.Mat();
+      const approx = new cv.Mat();
       try {
-        const area = Math.abs(cv.contourArea(c));
-        if (area < minArea * 0.7 || area > maxArea * 1.3) continue;
-        const hull = new cv.Mat();
-        const approx = new cv.Mat();
-        try {
-          cv.convexHull(c, hull, false, true);
-          const peri = cv.arcLength(hull, true);
-          for (const eps of [0.02, 0.035, 0.05]) {
-            cv.approxPolyDP(hull, approx, eps * peri, true);
-            if (approx.rows === 4) break;
-          }
-          if (approx.rows !== 4 || !cv.isContourConvex(approx)) continue;
-          quads++;
-          const d = approx.data32S as Int32Array;
-          const quad = orderCorners([0, 1, 2, 3].map((k) => ({ x: d[2 * k]!, y: d[2 * k + 1]! })));
-          const qa = quadArea(quad);
-          if (qa < minArea || qa > maxArea) continue;
-          const full = quad.map((p) => ({ x: p.x + rx, y: p.y + ry }));
-          const aspect = rectangleAspect(full, K);
-          const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
-          if (!(aspectErr <= tol * 1.5)) continue;
-          cands.push({ quad, aspectErr, area: qa });
-        } finally {
-          hull.delete();
-          approx.delete();
+        cv.convexHull(c, hull, false, true);
+        const peri = cv.arcLength(hull, true);
+        for (const eps of [0.02, 0.035, 0.05]) {
+          cv.approxPolyDP(hull, approx, eps * peri, true);
+          if (approx.rows === 4) break;
         }
+        if (approx.rows !== 4 || !cv.isContourConvex(approx)) continue;
+        quads++;
+        const d = approx.data32S as Int32Array;
+        const quad = orderCorners([0, 1, 2, 3].map((k) => ({ x: d[2 * k]!, y: d[2 * k + 1]! })));
+        const qa = quadArea(quad);
+        if (qa < minArea || qa > maxArea) continue;
+        const full = quad.map((p) => ({ x: p.x + rx, y: p.y + ry }));
+        const aspect = rectangleAspect(full, K);
+        const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
+        if (!(aspectErr <= tol * 1.5)) continue;
+        // Skip near-duplicates (inner and outer side of one dilated edge, the same card at each threshold).
+        if (cands.some((o) => o.quad.every((p, k) => Math.hypot(p.x - quad[k]!.x, p.y - quad[k]!.y) < 1.5))) continue;
+        cands.push({ quad, aspectErr, area: qa });
       } finally {
         c.delete();
+        hull.delete();
+        approx.delete();
       }
     }
     if (!cands.length) {
@@ -413,12 +499,17 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     }
     let best: CardDetection | null = null;
     for (const cand of cands) {
-      const ref = refineQuad(g, cand.quad);
+      const log = options.debug;
+      log?.(`candidate ${JSON.stringify(cand.quad.map((p) => [p.x + rx, p.y + ry]))} aspect error ${cand.aspectErr.toFixed(3)}`);
+      const ref = refineQuad(g, cand.quad, log);
       if (!ref) continue;
       const full = ref.corners.map((p) => ({ x: p.x + rx, y: p.y + ry })) as CardQuad;
       const aspect = rectangleAspect(full, K);
       const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
-      if (!(aspectErr <= tol)) continue;
+      if (!(aspectErr <= tol)) {
+        log?.(`refined aspect error ${aspectErr.toFixed(3)} too large`);
+        continue;
+      }
       const confidence =
         Math.min(1, ref.support / 0.9) * Math.exp(-((aspectErr / (tol / 2)) ** 2)) * Math.exp(-((ref.residual / 0.6) ** 2));
       // Prefer confident, then larger quads (the outer border over a printed inner box).
