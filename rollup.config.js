@@ -6,8 +6,9 @@ import resolve from '@rollup/plugin-node-resolve';
 import commonjs from '@rollup/plugin-commonjs';
 import terser from '@rollup/plugin-terser';
 
+// Type-checking is `npm run typecheck`'s job; the build only transpiles (3x faster).
 const ts = () =>
-  typescript({ tsconfig: './tsconfig.json', declaration: false, declarationDir: undefined, outDir: 'dist', noEmitOnError: true });
+  typescript({ tsconfig: './tsconfig.json', declaration: false, declarationDir: undefined, outDir: 'dist', noCheck: true });
 const minify = () => terser({ ecma: 2022, module: true, compress: { passes: 2 } });
 const external = (id) => id === 'three' || id.startsWith('three/');
 

@@ -1,0 +1,13 @@
+/**
+ * `truesize-tryon/calibration`: camera intrinsics from a waving hand, metric scale from an ID-1 card, and
+ * light normalisation. Pure TypeScript that runs in Node and browsers; opencv.js loads lazily and only for
+ * the planar baseline and card detection.
+ */
+export * from './solve-intrinsics.js';
+export { loadOpenCV } from './opencv.js';
+export { normalizeLight, normalizedLightCopy, meanLuma, isDim, lightGain, LIGHT_DEFAULTS } from './light.js';
+export type { ImageLike, LightOptions, LightResult } from './light.js';
+export { detectCard, foreheadRegion, orderCorners } from './card-detect.js';
+export type { CardDetectOptions, CardDetectResult, CardDetection, CardMiss, CardQuad, Rect } from './card-detect.js';
+export { ID1_CARD_MM, cardPoseFromCorners, faceScaleFromCard, irisFromFaceLandmarks } from './card-scale.js';
+export type { CardCorners, CardPose, CardPoseOptions, FaceScale, FaceScaleOptions } from './card-scale.js';

@@ -1,0 +1,66 @@
+/** The viewer's events: CustomEvents that bubble and are composed, named `tryon-*`. */
+import type { TryOnErrorCode } from './errors.js';
+import type { IntrinsicsSource, ScaleSource } from './frame-state.js';
+import type { FitReport } from '../items/contract.js';
+
+export type TrackingState = 'idle' | 'searching' | 'tracking' | 'lost';
+
+export interface TryOnReadyDetail {
+  /** The source image size in pixels. */
+  width: number;
+  height: number;
+  source: 'camera' | 'image' | 'video';
+  intrinsicsSource: IntrinsicsSource;
+}
+
+export interface TryOnSizeChangeDetail {
+  productId: string;
+  /** The previous size id (null on the first mount). */
+  from: string | null;
+  to: string;
+}
+
+export interface TryOnTrackingChangeDetail {
+  state: TrackingState;
+  /** Why a face was rejected, when it was: `too-small`, `hand-overlap`, `implausible-shape`. */
+  reason?: string;
+}
+
+export interface TryOnErrorDetail {
+  code: TryOnErrorCode;
+  message: string;
+  path?: string;
+  url?: string;
+}
+
+export interface TryOnFitDetail extends FitReport {
+  productId: string;
+  sizeId: string;
+  scaleSource: ScaleSource;
+}
+
+export interface TryOnCalibrationChangeDetail {
+  /** Where the intrinsics in force come from now. */
+  intrinsicsSource: IntrinsicsSource;
+  fx: number;
+  fy: number;
+  cx: number;
+  cy: number;
+  width: number;
+  height: number;
+  /** Relative one-sigma uncertainty of fx, when calibrated. */
+  fxStd?: number;
+  scaleSource: ScaleSource;
+}
+
+export interface TryOnEventMap {
+  'tryon-ready': CustomEvent<TryOnReadyDetail>;
+  'tryon-size-change': CustomEvent<TryOnSizeChangeDetail>;
+  'tryon-tracking-change': CustomEvent<TryOnTrackingChangeDetail>;
+  'tryon-error': CustomEvent<TryOnErrorDetail>;
+  'tryon-fit': CustomEvent<TryOnFitDetail>;
+  'tryon-calibration-change': CustomEvent<TryOnCalibrationChangeDetail>;
+}
+
+export type TryOnEventName = keyof TryOnEventMap;
+export type TryOnEventDetail<K extends TryOnEventName> = TryOnEventMap[K] extends CustomEvent<infer D> ? D : never;

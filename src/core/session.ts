@@ -1,0 +1,360 @@
+/**
+ * The try-on session: one frame loop that pulls frames from a source, has the worker track them, turns
+ * landmarks into a metric FrameState, asks the mounted item where it is, places the head occluder and
+ * renders. DOM-free apart from what the source and stage hand it; the viewer element owns one session.
+ */
+import { Group, Matrix4 } from 'three';
+import { TryOnError, toTryOnError } from './errors.js';
+import type { TryOnFitDetail, TrackingState } from './events.js';
+import type { FaceState, FrameState, HandState, IntrinsicsSource, ScaleInfo, TrackerKind } from './frame-state.js';
+import type { Intrinsics, Vec2 } from '../math/types.js';
+import type { ItemInstance, ItemPlugin, ProductBase, SizeOption } from '../items/contract.js';
+import { loadItemPlugin } from '../items/registry.js';
+import { poseToMatrix } from '../items/pose.js';
+import { createHeadOccluder, HEAD_ELLIPSOID } from '../render/occluder.js';
+import type { Stage } from '../render/stage.js';
+import { FaceStateBuilder } from '../tracking/face-state.js';
+import { gateFace, type FaceGateOptions } from '../tracking/face-gate.js';
+import type { TrackerResult } from '../tracking/protocol.js';
+import { TrackerClient, type TrackerClientOptions } from '../tracking/tracker-client.js';
+import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../tracking/canonical-face.js';
+
+/** A source of camera frames (the viewer implements it over a <video> or <img>). */
+export interface FrameSource {
+  readonly kind: 'camera' | 'image' | 'video';
+  /** Source size in pixels, or null before the first frame. */
+  size(): { width: number; height: number } | null;
+  /** A new frame since the last call, or null when there is none (a still image after its first frames). */
+  grab(): Promise<ImageBitmap> | null;
+}
+
+export interface SessionHooks {
+  onTracking(state: TrackingState, reason?: string): void;
+  onFit(detail: TryOnFitDetail): void;
+  onError(error: TryOnError): void;
+  /** The intrinsics and scale in force for the current source. */
+  intrinsicsFor(width: number, height: number): { intrinsics: Intrinsics; source: IntrinsicsSource };
+  scale(): { irisDiameterMm: number; info: ScaleInfo };
+  /** Called after every processed frame with the state the items saw. */
+  onFrame?(frame: FrameState, result: TrackerResult): void;
+}
+
+interface Mounted {
+  plugin: ItemPlugin;
+  product: ProductBase;
+  instance: ItemInstance;
+  sizeId: string;
+  abort: AbortController;
+}
+
+const toPoints = (a: Float32Array): Vec2[] => {
+  const out: Vec2[] = [];
+  for (let i = 0; i < a.length; i += 3) out.push({ x: a[i]!, y: a[i + 1]! });
+  return out;
+};
+
+export class Session {
+  private tracker: TrackerClient | null = null;
+  private trackerKey = '';
+  private source: FrameSource | null = null;
+  private mounted: Mounted | null = null;
+  private mountToken = 0;
+  private readonly face = new FaceStateBuilder();
+  private readonly occluder = createHeadOccluder();
+  private trackingState: TrackingState = 'idle';
+  private running = false;
+  private frameHandle = 0;
+  private inFlight = false;
+  private lastFitAt = 0;
+  /** Extra trackers wanted outside items (the calibration flow asks for hands). */
+  private extraTrackers = new Set<TrackerKind>();
+  private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
+  lastFrame: FrameState | null = null;
+  /** Milliseconds the SDK spent on the main thread per processed frame (pose, filter, scene update). */
+  lastSdkMs = 0;
+
+  constructor(
+    private readonly stage: Stage,
+    private readonly trackerOptions: () => Omit<TrackerClientOptions, 'faceModelUrl' | 'handModelUrl'> & { faceModelUrl: string; handModelUrl: string },
+    private readonly hooks: SessionHooks,
+    private readonly gate: FaceGateOptions = {},
+  ) {
+    this.occluder.visible = false;
+    stage.occluders.add(this.occluder);
+  }
+
+  get product(): ProductBase | null {
+    return this.mounted?.product ?? null;
+  }
+
+  get sizeId(): string | null {
+    return this.mounted?.sizeId ?? null;
+  }
+
+  get sizes(): SizeOption[] {
+    return this.mounted ? this.mounted.plugin.sizes(this.mounted.product) : [];
+  }
+
+  get tracking(): TrackingState {
+    return this.trackingState;
+  }
+
+  setSource(source: FrameSource | null): void {
+    this.source = source;
+    this.face.reset();
+    if (source) this.start();
+  }
+
+  /** Trackers the current item and the calibration flow need. */
+  private wantedTrackers(): Set<TrackerKind> {
+    const kinds = new Set<TrackerKind>(this.extraTrackers);
+    for (const k of this.mounted?.plugin.trackers ?? []) kinds.add(k);
+    return kinds;
+  }
+
+  /** Starts (or restarts with more models) the worker so that it runs `kinds`. */
+  async ensureTrackers(kinds: Iterable<TrackerKind>): Promise<TrackerClient> {
+    const wanted = new Set<TrackerKind>([...this.wantedTrackers(), ...kinds]);
+    const key = ['face', 'hand'].filter((k) => wanted.has(k as TrackerKind)).join('+');
+    if (this.tracker && this.trackerKey === key) {
+      await this.tracker.start();
+      return this.tracker;
+    }
+    const base = this.trackerOptions();
+    const options: TrackerClientOptions = { ...base };
+    delete options.faceModelUrl;
+    delete options.handModelUrl;
+    if (wanted.has('face')) options.faceModelUrl = base.faceModelUrl;
+    if (wanted.has('hand')) options.handModelUrl = base.handModelUrl;
+    const next = new TrackerClient(options);
+    await next.start().catch((error: unknown) => {
+      next.dispose();
+      throw error;
+    });
+    this.tracker?.dispose();
+    this.tracker = next;
+    this.trackerKey = key;
+    this.inFlight = false;
+    return next;
+  }
+
+  requestTrackers(kind: TrackerKind, on: boolean): void {
+    if (on) this.extraTrackers.add(kind);
+    else this.extraTrackers.delete(kind);
+  }
+
+  async mount(spec: unknown, resolveAsset: (p: string) => string): Promise<void> {
+    const token = ++this.mountToken;
+    const plugin = await loadItemPlugin((spec as { type?: unknown } | null)?.type);
+    const product = plugin.validate(spec);
+    const abort = new AbortController();
+    const instance = plugin.create(product, {
+      resolveAsset,
+      loadGltf: (url) => this.loadGltf(url, abort.signal),
+      signal: abort.signal,
+    });
+    const sizeId = product.defaultSize ?? product.sizes[0]!.id;
+    try {
+      await instance.setSize(sizeId);
+      await this.ensureTrackers(plugin.trackers);
+    } catch (error) {
+      instance.dispose();
+      throw toTryOnError(error, 'asset-load-failed', `Could not load product "${product.id}"`);
+    }
+    if (token !== this.mountToken) {
+      instance.dispose();
+      throw new TryOnError('aborted', `Mounting "${product.id}" was superseded by a newer mount() or unmount().`);
+    }
+    this.unmountCurrent();
+    instance.group.visible = false;
+    this.stage.root.add(instance.group);
+    this.mounted = { plugin, product, instance, sizeId, abort };
+    if (this.lastFrame) this.applyItem(this.lastFrame);
+    this.start();
+  }
+
+  async setSize(sizeId: string): Promise<{ from: string; to: string; productId: string }> {
+    const m = this.mounted;
+    if (!m) throw new TryOnError('not-mounted', 'setSize() needs a mounted product: call mount(productSpec) first.');
+    if (!m.product.sizes.some((s) => s.id === sizeId)) {
+      throw new TryOnError('unknown-size', `Size "${sizeId}" is not one of ${m.product.sizes.map((s) => `"${s.id}"`).join(', ')} for "${m.product.id}".`);
+    }
+    const from = m.sizeId;
+    await m.instance.setSize(sizeId);
+    m.sizeId = sizeId;
+    this.lastFitAt = 0;
+    if (this.lastFrame) this.applyItem(this.lastFrame);
+    return { from, to: sizeId, productId: m.product.id };
+  }
+
+  unmount(): void {
+    this.mountToken++;
+    this.unmountCurrent();
+  }
+
+  private unmountCurrent(): void {
+    const m = this.mounted;
+    if (!m) return;
+    m.abort.abort();
+    this.stage.root.remove(m.instance.group);
+    m.instance.dispose();
+    this.mounted = null;
+  }
+
+  private async loadGltf(url: string, signal: AbortSignal): Promise<Group> {
+    // The glTF loader downloads only when a product with a model is mounted.
+    this.gltf ??= import('three/examples/jsm/loaders/GLTFLoader.js').then((m) => new m.GLTFLoader());
+    try {
+      const gltf = await (await this.gltf).loadAsync(url);
+      if (signal.aborted) throw new TryOnError('aborted', 'The product was unmounted while its model loaded.');
+      const group = new Group();
+      group.add(gltf.scene);
+      return group;
+    } catch (error) {
+      throw toTryOnError(error, 'asset-load-failed', `Could not load the glTF model ${url}`);
+    }
+  }
+
+  start(): void {
+    if (this.running) return;
+    this.running = true;
+    const loop = () => {
+      if (!this.running) return;
+      this.frameHandle = requestAnimationFrame(loop);
+      this.tick();
+    };
+    this.frameHandle = requestAnimationFrame(loop);
+  }
+
+  stop(): void {
+    this.running = false;
+    cancelAnimationFrame(this.frameHandle);
+  }
+
+  private tick(): void {
+    const tracker = this.tracker;
+    if (this.source && tracker && !this.inFlight && this.wantedTrackers().size > 0) {
+      const grabbed = this.source.grab();
+      if (grabbed) {
+        this.inFlight = true;
+        const wanted = this.wantedTrackers();
+        grabbed
+          .then((bitmap) => tracker.track(bitmap, performance.now(), { face: wanted.has('face'), hands: wanted.has('hand') }))
+          .then((result) => {
+            if (tracker === this.tracker) this.process(result);
+          })
+          .catch((error: unknown) => {
+            const e = toTryOnError(error, 'tracking-failed', 'Tracking failed');
+            if (e.code !== 'aborted') this.hooks.onError(e);
+          })
+          .finally(() => {
+            if (tracker === this.tracker) this.inFlight = false;
+          });
+      }
+    }
+    this.stage.render();
+  }
+
+  /** Builds the frame state from a tracker result and updates the scene (public for tests and benchmarks). */
+  process(result: TrackerResult): FrameState {
+    const started = performance.now();
+    const { intrinsics, source } = this.hooks.intrinsicsFor(result.width, result.height);
+    const { irisDiameterMm, info } = this.hooks.scale();
+    const hands: HandState[] = result.hands.map((h) => {
+      const world = [];
+      for (let i = 0; i < h.worldLandmarks.length; i += 3) {
+        world.push({ x: h.worldLandmarks[i]! * 1000, y: h.worldLandmarks[i + 1]! * 1000, z: h.worldLandmarks[i + 2]! * 1000 });
+      }
+      return { landmarks: toPoints(h.landmarks), worldLandmarks: world, handedness: h.handedness, score: h.score };
+    });
+    let face: FaceState | null = null;
+    let reason: string | undefined;
+    const raw = result.faces[0];
+    if (raw) {
+      const landmarks = toPoints(raw.landmarks);
+      const verdict = gateFace(landmarks, result, hands.map((h) => h.landmarks), this.gate);
+      if (verdict.ok) {
+        try {
+          face = this.face.build(landmarks, intrinsics, result.timestamp, irisDiameterMm);
+        } catch {
+          face = null;
+        }
+      } else {
+        reason = verdict.reason;
+      }
+    }
+    if (!face) this.face.lost();
+    const frame: FrameState = {
+      time: result.timestamp,
+      intrinsics,
+      intrinsicsSource: source,
+      scale: info,
+      imageSize: { width: result.width, height: result.height },
+      face,
+      hands,
+    };
+    this.lastFrame = frame;
+    const wantsFace = this.wantedTrackers().has('face');
+    const state: TrackingState = face ? 'tracking' : !wantsFace ? 'idle' : this.trackingState === 'tracking' ? 'lost' : this.trackingState === 'lost' ? 'lost' : 'searching';
+    if (state !== this.trackingState) {
+      this.trackingState = state;
+      this.hooks.onTracking(state, reason);
+    }
+    this.applyItem(frame);
+    this.lastSdkMs = performance.now() - started;
+    this.hooks.onFrame?.(frame, result);
+    return frame;
+  }
+
+  private readonly occluderMatrix = new Matrix4();
+  private readonly scaleMatrix = new Matrix4();
+
+  private applyItem(frame: FrameState): void {
+    const face = frame.face;
+    this.occluder.visible = !!face;
+    if (face) {
+      const s = face.modelScale;
+      const c = HEAD_ELLIPSOID.centre;
+      poseToMatrix(face.pose, { x: c.x * s, y: c.y * s, z: c.z * s }, this.occluderMatrix);
+      const r = HEAD_ELLIPSOID.radii;
+      this.occluderMatrix.multiply(this.scaleMatrix.makeScale(r.x * s, r.y * s, r.z * s));
+      this.occluder.matrix.copy(this.occluderMatrix);
+      this.occluder.matrixWorldNeedsUpdate = true;
+    }
+    const m = this.mounted;
+    if (!m) return;
+    let update;
+    try {
+      update = m.instance.update(frame);
+    } catch (error) {
+      this.hooks.onError(toTryOnError(error, 'tracking-failed', `The "${m.product.type}" item failed to update`));
+      update = { matrix: null };
+    }
+    const group = m.instance.group;
+    if (update.matrix) {
+      group.matrix.copy(update.matrix);
+      group.matrixWorldNeedsUpdate = true;
+      group.visible = true;
+    } else {
+      group.visible = false;
+    }
+    this.stage.root.updateMatrixWorld(true);
+    if (update.fit && frame.time - this.lastFitAt > 250) {
+      this.lastFitAt = frame.time;
+      this.hooks.onFit({ ...update.fit, productId: m.product.id, sizeId: m.sizeId, scaleSource: frame.scale.source });
+    }
+  }
+
+  /** Expected relative error of iris-based scale. */
+  static irisScaleError(): number {
+    return IRIS_DIAMETER_SD_MM / DEFAULT_IRIS_DIAMETER_MM;
+  }
+
+  dispose(): void {
+    this.stop();
+    this.unmount();
+    this.tracker?.dispose();
+    this.tracker = null;
+    this.source = null;
+  }
+}

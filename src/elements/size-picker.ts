@@ -1,0 +1,89 @@
+/**
+ * <tryon-size-picker for="viewer-id">: buttons for the mounted product's sizes, kept in sync with the
+ * viewer through its `tryon-size-change` events. Parts: `list`, `option`, `option selected`.
+ */
+import type { TryOnViewer } from './viewer.js';
+
+const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
+
+const STYLES = `
+:host { display: block; }
+[part~="list"] { display: flex; flex-wrap: wrap; gap: var(--tryon-picker-gap, 0.5em); margin: 0; padding: 0; list-style: none; }
+button {
+  font: inherit; cursor: pointer; padding: 0.45em 0.9em; border-radius: var(--tryon-radius, 6px);
+  border: 1px solid var(--tryon-picker-border, #bbb); background: var(--tryon-picker-background, #fff); color: inherit;
+}
+button[aria-pressed="true"] { border-color: var(--tryon-accent-strong, #111); box-shadow: inset 0 0 0 1px var(--tryon-accent-strong, #111); }
+small { display: block; opacity: 0.7; font-size: 0.8em; }
+`;
+
+export class TryOnSizePicker extends ElementBase {
+  static get observedAttributes(): string[] {
+    return ['for'];
+  }
+
+  private viewer: TryOnViewer | null = null;
+  private readonly list: HTMLUListElement;
+  private readonly onChange = () => this.renderOptions();
+
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: 'open' });
+    root.innerHTML = `<style>${STYLES}</style><ul part="list" role="group" aria-label="Sizes"></ul>`;
+    this.list = root.querySelector('ul')!;
+  }
+
+  /** The viewer to control; defaults to the element whose id is the `for` attribute. */
+  get for(): string | null { return this.getAttribute('for'); }
+  set for(v: string | null) { v === null ? this.removeAttribute('for') : this.setAttribute('for', v); }
+
+  get target(): TryOnViewer | null { return this.viewer; }
+  set target(viewer: TryOnViewer | null) { this.attach(viewer); }
+
+  connectedCallback(): void {
+    if (!this.viewer && this.for) this.attach(document.getElementById(this.for) as TryOnViewer | null);
+    this.renderOptions();
+  }
+
+  disconnectedCallback(): void {
+    this.attach(null);
+  }
+
+  attributeChangedCallback(): void {
+    if (this.isConnected) this.attach(this.for ? (document.getElementById(this.for) as TryOnViewer | null) : null);
+  }
+
+  private attach(viewer: TryOnViewer | null): void {
+    this.viewer?.removeEventListener('tryon-size-change', this.onChange);
+    this.viewer = viewer;
+    viewer?.addEventListener('tryon-size-change', this.onChange);
+    this.renderOptions();
+  }
+
+  private renderOptions(): void {
+    const viewer = this.viewer;
+    this.list.replaceChildren();
+    if (!viewer) return;
+    for (const option of viewer.sizes) {
+      const li = document.createElement('li');
+      const button = document.createElement('button');
+      const selected = option.id === viewer.size;
+      button.type = 'button';
+      button.part.add('option');
+      if (selected) button.part.add('selected');
+      button.setAttribute('aria-pressed', String(selected));
+      button.dataset.size = option.id;
+      button.textContent = option.label;
+      if (option.description) {
+        const small = document.createElement('small');
+        small.textContent = option.description;
+        button.append(small);
+      }
+      button.addEventListener('click', () => {
+        viewer.setSize(option.id).catch(() => undefined);
+      });
+      li.append(button);
+      this.list.append(li);
+    }
+  }
+}

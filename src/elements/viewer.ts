@@ -1,0 +1,512 @@
+/**
+ * <tryon-viewer>: the camera (or a photo or clip) with the product drawn over it at true size.
+ *
+ *   <tryon-viewer asset-base="/tryon-assets/"></tryon-viewer>
+ *   viewer.mount({ type: 'glasses', id: 'aviator', sizes: [...] });
+ *
+ * Attributes: src, asset-base, mirror, facing, fit, worker-url, light-normalization, storage.
+ * Reflected state: status, tracking, source, mirrored, calibrating. Events: tryon-* (core/events.ts).
+ * See docs/viewer.md for every option, event, error code, part and custom property.
+ */
+import { TryOnError, toTryOnError } from '../core/errors.js';
+import type { TryOnEventDetail, TryOnEventMap, TryOnEventName, TryOnFitDetail, TrackingState } from '../core/events.js';
+import type { FrameState, IntrinsicsSource, ScaleInfo } from '../core/frame-state.js';
+import { assetUrls, resolveProductAsset } from '../core/assets.js';
+import { Session } from '../core/session.js';
+import { isValidIntrinsics, priorIntrinsics, rescaleIntrinsics } from '../math/camera.js';
+import type { ObjectFit } from '../math/projection.js';
+import type { Intrinsics } from '../math/types.js';
+import type { ProductBase, SizeOption } from '../items/contract.js';
+import { Stage } from '../render/stage.js';
+import { cameraKey, createProfileStore, toIntrinsics, type CalibrationProfile, type ProfileStore, type StorageBackendOption } from '../storage/index.js';
+import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../tracking/canonical-face.js';
+import type { LightNormalization } from '../tracking/protocol.js';
+import { ImageSource, VideoSource, isVideoUrl, openCamera } from './frame-sources.js';
+import { VIEWER_STYLES } from './styles.js';
+
+/** Relative error of a card-measured face scale (docs/scale.md). */
+const CARD_SCALE_ERROR = 0.01;
+
+export type ViewerStatus = 'idle' | 'starting' | 'running' | 'camera-denied' | 'camera-unavailable' | 'error';
+
+const TEMPLATE = `
+<style>${VIEWER_STYLES}</style>
+<div class="layer" part="layer">
+  <video part="video" playsinline muted></video>
+  <img class="source" part="image" alt="" crossorigin="anonymous">
+  <canvas part="canvas"></canvas>
+</div>
+<div class="hint" part="hint"><slot name="hint">Look straight at the camera</slot></div>
+<div class="calibration" part="calibration"></div>
+<div class="overlay starting" part="starting"><slot name="starting">Starting the camera…</slot></div>
+<div class="overlay permission" part="permission">
+  <slot name="permission">
+    <p class="permission-text">The camera is not available. You can try on with a photo instead.</p>
+    <button type="button" part="photo-button" class="photo-button">Choose a photo</button>
+    <input type="file" accept="image/*,video/*" hidden class="photo-input">
+  </slot>
+</div>
+<div class="overlay error" part="error"><slot name="error"><p class="error-text"></p></slot></div>
+<slot></slot>
+`;
+
+/** Base class that exists where HTMLElement does not (server-side rendering imports this module). */
+const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
+
+export class TryOnViewer extends ElementBase {
+  static get observedAttributes(): string[] {
+    return ['src', 'asset-base', 'mirror', 'facing', 'fit', 'worker-url', 'light-normalization'];
+  }
+
+  private stageInstance: Stage | null = null;
+  private session: Session | null = null;
+  private stream: MediaStream | null = null;
+  private currentSource: ImageSource | VideoSource | null = null;
+  private explicitIntrinsics: Intrinsics | null = null;
+  private profile: CalibrationProfile | null = null;
+  private profileKey: string | null = null;
+  private store: ProfileStore | null = null;
+  private lastFit: TryOnFitDetail | null = null;
+  private objectUrl: string | null = null;
+  private resizeObserver: ResizeObserver | null = null;
+  private sourceToken = 0;
+  private readyEmitted = false;
+  private wantsCamera = false;
+  private readonly root: ShadowRoot;
+
+  constructor() {
+    super();
+    this.root = this.attachShadow({ mode: 'open' });
+    this.root.innerHTML = TEMPLATE;
+    const input = this.root.querySelector<HTMLInputElement>('.photo-input')!;
+    this.root.querySelector('.photo-button')!.addEventListener('click', () => input.click());
+    input.addEventListener('change', () => {
+      const file = input.files?.[0];
+      if (!file) return;
+      // Photo mode with the shopper's own file: an object URL, nothing is uploaded anywhere.
+      if (this.objectUrl) URL.revokeObjectURL(this.objectUrl);
+      this.objectUrl = URL.createObjectURL(file);
+      this.setAttribute('src', this.objectUrl + (file.type.startsWith('video/') ? '#.mp4' : ''));
+    });
+  }
+
+  // ---- attributes as properties -------------------------------------------------------------------
+
+  /** An image or video URL to try on instead of the camera (photo mode). */
+  get src(): string | null { return this.getAttribute('src'); }
+  set src(v: string | null) { v === null ? this.removeAttribute('src') : this.setAttribute('src', v); }
+
+  /** Folder with models, wasm and opencv (docs/self-hosting.md). Default: the official hosts. */
+  get assetBase(): string | null { return this.getAttribute('asset-base'); }
+  set assetBase(v: string | null) { v === null ? this.removeAttribute('asset-base') : this.setAttribute('asset-base', v); }
+
+  /** 'auto' (default: mirror the live user-facing camera only), 'true' or 'false'. */
+  get mirror(): 'auto' | 'true' | 'false' {
+    const v = this.getAttribute('mirror');
+    return v === null || v === 'auto' ? 'auto' : v === 'false' ? 'false' : 'true';
+  }
+  set mirror(v: 'auto' | 'true' | 'false' | boolean) { this.setAttribute('mirror', String(v)); }
+
+  /** Which camera to open: 'user' (front, default) or 'environment'. */
+  get facing(): 'user' | 'environment' { return this.getAttribute('facing') === 'environment' ? 'environment' : 'user'; }
+  set facing(v: 'user' | 'environment') { this.setAttribute('facing', v); }
+
+  /** How the image fills the element: 'cover' (default) or 'contain'. */
+  get fit(): ObjectFit { return this.getAttribute('fit') === 'contain' ? 'contain' : 'cover'; }
+  set fit(v: ObjectFit) { this.setAttribute('fit', v); }
+
+  /** 'auto' (default: brighten dim frames before tracking), 'on' or 'off'. */
+  get lightNormalization(): LightNormalization {
+    const v = this.getAttribute('light-normalization');
+    return v === 'on' || v === 'off' ? v : 'auto';
+  }
+  set lightNormalization(v: LightNormalization) { this.setAttribute('light-normalization', v); }
+
+  /** Lifecycle: idle, starting, running, camera-denied, camera-unavailable, error (reflected). */
+  get status(): ViewerStatus { return (this.getAttribute('status') as ViewerStatus | null) ?? 'idle'; }
+
+  /** Face tracking: idle, searching, tracking, lost (reflected). */
+  get tracking(): TrackingState { return (this.getAttribute('tracking') as TrackingState | null) ?? 'idle'; }
+
+  /**
+   * Explicit camera intrinsics (pixels of the source image; rescaled if the source has another size of
+   * the same aspect). Takes precedence over a stored calibration and the prior. `null` to clear.
+   */
+  get intrinsics(): Intrinsics | null { return this.explicitIntrinsics ? { ...this.explicitIntrinsics } : null; }
+  set intrinsics(k: Intrinsics | null) {
+    if (k !== null && !isValidIntrinsics(k)) {
+      this.emitError(new TryOnError('invalid-argument', 'intrinsics needs positive fx, fy, width, height and finite cx, cy (pixels).'));
+      return;
+    }
+    this.explicitIntrinsics = k ? { ...k } : null;
+    this.relayout();
+    this.currentSource?.refresh();
+    this.emitCalibrationChange();
+  }
+
+  /** Where the intrinsics in force come from: 'explicit', 'calibrated' or 'prior'. */
+  get intrinsicsSource(): IntrinsicsSource { return this.resolveIntrinsics(1, 1).source; }
+
+  /** The intrinsics in force for the current source (null before the first frame). */
+  get activeIntrinsics(): Intrinsics | null {
+    const size = this.currentSource?.size();
+    return size ? this.resolveIntrinsics(size.width, size.height).intrinsics : null;
+  }
+
+  /** The stored calibration profile for the current camera, if any. */
+  get calibration(): CalibrationProfile | null { return this.profile ? structuredClone(this.profile) : null; }
+
+  /** The mounted product as validated (null when none). */
+  get product(): ProductBase | null { return this.session?.product ?? null; }
+  /** Sizes of the mounted product, in display order. */
+  get sizes(): SizeOption[] { return this.session?.sizes ?? []; }
+  /** The selected size id. */
+  get size(): string | null { return this.session?.sizeId ?? null; }
+  /** The latest fit measurements (also sent as `tryon-fit`). */
+  get fitReport(): TryOnFitDetail | null { return this.lastFit ? { ...this.lastFit } : null; }
+  /** The last frame state the item saw (read-only; for integrations and debugging). */
+  get frameState(): FrameState | null { return this.session?.lastFrame ?? null; }
+
+  /** Advanced: the three.js scene, camera and renderer, for integrators adding their own objects (mm, camera frame). */
+  get stage(): Stage | null { return this.stageInstance; }
+
+  // ---- lifecycle ----------------------------------------------------------------------------------
+
+  connectedCallback(): void {
+    if (!this.stageInstance) {
+      try {
+        this.stageInstance = new Stage({
+          canvas: this.root.querySelector('canvas')!,
+          onContextChange: (state) => {
+            if (state === 'lost') {
+              this.emitError(new TryOnError('webgl-unavailable', 'The graphics context was lost (too many WebGL pages or a GPU reset). The viewer restores it when the browser allows; the camera keeps running.'));
+            } else {
+              this.relayout();
+            }
+          },
+        });
+      } catch (error) {
+        this.setStatus('error', 'This browser cannot draw 3D (WebGL is unavailable or disabled). Enable hardware acceleration or use another browser.');
+        this.emitError(toTryOnError(error, 'webgl-unavailable', 'WebGL is unavailable: enable hardware acceleration or use another browser'));
+        return;
+      }
+      this.session = new Session(
+        this.stageInstance,
+        () => this.trackerOptions(),
+        {
+          onTracking: (state, reason) => {
+            this.setAttribute('tracking', state);
+            this.emit('tryon-tracking-change', reason ? { state, reason } : { state });
+          },
+          onFit: (detail) => {
+            this.lastFit = detail;
+            this.emit('tryon-fit', detail);
+          },
+          onError: (error) => this.emitError(error),
+          intrinsicsFor: (w, h) => this.resolveIntrinsics(w, h),
+          scale: () => this.resolveScale(),
+          onFrame: () => {
+            if (!this.readyEmitted) this.emitReady();
+          },
+        },
+      );
+      this.resizeObserver = new ResizeObserver(() => this.relayout());
+    }
+    this.resizeObserver?.observe(this);
+    this.session?.start();
+    if (this.src) void this.startSource();
+    else if (this.wantsCamera) void this.startSource();
+  }
+
+  disconnectedCallback(): void {
+    // Leaving the page: stop the camera and free GPU memory. Reconnecting builds everything again.
+    this.stopStream();
+    this.resizeObserver?.disconnect();
+    this.session?.dispose();
+    this.session = null;
+    this.stageInstance?.dispose();
+    this.stageInstance = null;
+    this.currentSource = null;
+    this.readyEmitted = false;
+    if (this.objectUrl) URL.revokeObjectURL(this.objectUrl);
+    this.objectUrl = null;
+  }
+
+  attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (old === value || !this.isConnected) return;
+    if (name === 'src' || name === 'facing') void this.startSource();
+    else if (name === 'mirror' || name === 'fit') this.relayout();
+    else if (name === 'asset-base' || name === 'worker-url' || name === 'light-normalization') {
+      const product = this.session?.product;
+      if (product) void this.session?.ensureTrackers([]).catch((e: unknown) => this.emitError(toTryOnError(e, 'asset-load-failed', 'Could not restart tracking')));
+    }
+  }
+
+  // ---- public API ----------------------------------------------------------------------------------
+
+  /**
+   * Shows a product. Resolves once its meshes are built and tracking runs; rejects with a TryOnError
+   * (`invalid-spec` with the JSON path, `asset-load-failed`, `aborted`) and keeps the previous product.
+   * Starts the camera unless `src` is set.
+   */
+  async mount(productSpec: unknown): Promise<void> {
+    const session = this.requireSession();
+    const previous = session.sizeId;
+    const hadProduct = session.product;
+    try {
+      this.wantsCamera = !this.src;
+      if (!this.currentSource) void this.startSource();
+      await session.mount(productSpec, (p) => resolveProductAsset(p, document.baseURI));
+    } catch (error) {
+      const e = toTryOnError(error, 'invalid-spec', 'Could not mount the product');
+      this.emitError(e);
+      throw e;
+    }
+    this.currentSource?.refresh();
+    const product = session.product!;
+    this.emit('tryon-size-change', { productId: product.id, from: hadProduct && hadProduct.id === product.id ? previous : null, to: session.sizeId! });
+  }
+
+  /** Switches the mounted product to another size; emits `tryon-size-change`. */
+  async setSize(sizeId: string): Promise<void> {
+    const session = this.requireSession();
+    try {
+      const change = await session.setSize(sizeId);
+      this.currentSource?.refresh();
+      this.emit('tryon-size-change', change);
+    } catch (error) {
+      const e = toTryOnError(error, 'invalid-argument', 'Could not change the size');
+      this.emitError(e);
+      throw e;
+    }
+  }
+
+  /** Removes the product (the camera keeps running). */
+  unmount(): void {
+    this.session?.unmount();
+    this.lastFit = null;
+  }
+
+  /** Starts the camera (or the `src` media) without mounting a product. */
+  async start(): Promise<void> {
+    this.wantsCamera = !this.src;
+    await this.startSource();
+  }
+
+  /** Stops the camera; the product stays mounted. */
+  stop(): void {
+    this.wantsCamera = false;
+    this.stopStream();
+    this.currentSource = null;
+    this.session?.setSource(null);
+    this.setStatus('idle');
+  }
+
+  /** Forgets the stored calibration of the current camera (the prior is used again). */
+  async clearCalibration(): Promise<void> {
+    if (this.profileKey) await this.profileStore().delete(this.profileKey);
+    this.profile = null;
+    this.relayout();
+    this.currentSource?.refresh();
+    this.emitCalibrationChange();
+  }
+
+  // ---- sources -------------------------------------------------------------------------------------
+
+  private async startSource(): Promise<void> {
+    const session = this.session;
+    if (!session) return;
+    const token = ++this.sourceToken;
+    this.stopStream();
+    this.currentSource = null;
+    session.setSource(null);
+    this.readyEmitted = false;
+    const video = this.root.querySelector('video')!;
+    const image = this.root.querySelector<HTMLImageElement>('img.source')!;
+    const src = this.src;
+    this.setStatus('starting');
+    try {
+      if (src && !isVideoUrl(src)) {
+        this.setAttribute('source', 'image');
+        image.src = src;
+        await image.decode().catch(() => {
+          throw new TryOnError('asset-load-failed', `Could not load the image ${src}. Check the src URL.`, { url: src });
+        });
+        if (token !== this.sourceToken) return;
+        this.profile = null;
+        this.profileKey = null;
+        this.currentSource = new ImageSource(image);
+      } else if (src) {
+        this.setAttribute('source', 'video');
+        video.srcObject = null;
+        video.src = src;
+        video.loop = true;
+        await new Promise<void>((resolve, reject) => {
+          video.onloadeddata = () => resolve();
+          video.onerror = () => reject(new TryOnError('asset-load-failed', `Could not play the video ${src}. Check the src URL and format.`, { url: src }));
+        });
+        await video.play().catch(() => undefined);
+        if (token !== this.sourceToken) return;
+        this.profile = null;
+        this.profileKey = null;
+        this.currentSource = new VideoSource('video', video);
+      } else {
+        if (!this.wantsCamera) {
+          this.setStatus('idle');
+          return;
+        }
+        this.setAttribute('source', 'camera');
+        const stream = await openCamera({ facing: this.facing });
+        if (token !== this.sourceToken) {
+          stream.getTracks().forEach((t) => t.stop());
+          return;
+        }
+        this.stream = stream;
+        video.removeAttribute('src');
+        video.srcObject = stream;
+        await video.play().catch(() => undefined);
+        if (video.videoWidth === 0) await new Promise((r) => (video.onloadedmetadata = r));
+        await this.loadProfile(stream, video.videoWidth, video.videoHeight);
+        this.currentSource = new VideoSource('camera', video);
+      }
+    } catch (error) {
+      if (token !== this.sourceToken) return;
+      const e = toTryOnError(error, 'camera-unavailable', 'Could not start the camera');
+      const status: ViewerStatus = e.code === 'camera-denied' ? 'camera-denied' : e.code === 'camera-unavailable' ? 'camera-unavailable' : 'error';
+      this.setStatus(status, e.message);
+      this.emitError(e);
+      return;
+    }
+    this.relayout();
+    session.setSource(this.currentSource);
+    this.setStatus('running');
+  }
+
+  private stopStream(): void {
+    this.stream?.getTracks().forEach((t) => t.stop());
+    this.stream = null;
+    const video = this.root.querySelector('video');
+    if (video) video.srcObject = null;
+  }
+
+  private profileStore(): ProfileStore {
+    this.store ??= createProfileStore({
+      backend: (this.getAttribute('storage') as StorageBackendOption | null) ?? 'auto',
+      onWarning: (w) => console.warn(`[tryon-viewer] ${w.message}`),
+    });
+    return this.store;
+  }
+
+  private async loadProfile(stream: MediaStream, width: number, height: number): Promise<void> {
+    const settings = stream.getVideoTracks()[0]?.getSettings() ?? {};
+    const label = stream.getVideoTracks()[0]?.label ?? '';
+    try {
+      this.profileKey = cameraKey({ deviceId: settings.deviceId ?? '', label, width, height });
+      this.profile = await this.profileStore().get(this.profileKey);
+    } catch (error) {
+      this.profile = null;
+      this.emitError(toTryOnError(error, 'storage-failed', 'Could not read the stored calibration; using the default camera model'));
+    }
+    this.emitCalibrationChange();
+  }
+
+  // ---- intrinsics, scale, layout -----------------------------------------------------------------
+
+  private resolveIntrinsics(width: number, height: number): { intrinsics: Intrinsics; source: IntrinsicsSource } {
+    const fit = (k: Intrinsics) => (k.width === width && k.height === height ? k : rescaleIntrinsics(k, width, height));
+    if (this.explicitIntrinsics) return { intrinsics: fit(this.explicitIntrinsics), source: 'explicit' };
+    const stored = this.profile?.intrinsics;
+    if (stored) return { intrinsics: fit(toIntrinsics(stored)), source: 'calibrated' };
+    return { intrinsics: priorIntrinsics(width, height), source: 'prior' };
+  }
+
+  private resolveScale(): { irisDiameterMm: number; info: ScaleInfo } {
+    // Metric lengths at the face scale with the iris diameter: a measured one (card: about 1 %) beats the
+    // population prior (11.7 +/- 0.5 mm, 4.3 %).
+    const face = this.profile?.faceScale;
+    if (face?.irisDiameterMm) {
+      const card = face.source === 'card';
+      return { irisDiameterMm: face.irisDiameterMm, info: { source: card ? 'card' : 'profile', expectedError: card ? CARD_SCALE_ERROR : IRIS_DIAMETER_SD_MM / DEFAULT_IRIS_DIAMETER_MM } };
+    }
+    return { irisDiameterMm: DEFAULT_IRIS_DIAMETER_MM, info: { source: 'iris', expectedError: IRIS_DIAMETER_SD_MM / DEFAULT_IRIS_DIAMETER_MM } };
+  }
+
+  private mirrored(): boolean {
+    const m = this.mirror;
+    if (m === 'auto') return this.getAttribute('source') === 'camera' && this.facing === 'user';
+    return m === 'true';
+  }
+
+  private relayout(): void {
+    const stage = this.stageInstance;
+    const size = this.currentSource?.size();
+    if (!stage || !size) return;
+    const rect = this.getBoundingClientRect();
+    if (rect.width === 0 || rect.height === 0) return;
+    const mirror = this.mirrored();
+    this.toggleAttribute('mirrored', mirror);
+    this.style.setProperty('--tryon-object-fit', this.fit);
+    const { intrinsics } = this.resolveIntrinsics(size.width, size.height);
+    stage.configure(intrinsics, { width: rect.width, height: rect.height, fit: this.fit, mirror }, globalThis.devicePixelRatio || 1);
+    stage.render();
+  }
+
+  private trackerOptions() {
+    const urls = assetUrls(this.assetBase, document.baseURI, import.meta.url);
+    return {
+      workerUrl: this.getAttribute('worker-url') ?? new URL('./tracking-worker.js', import.meta.url).href,
+      wasmBase: urls.wasmBase,
+      faceModelUrl: urls.faceModel,
+      handModelUrl: urls.handModel,
+      lightNormalization: this.lightNormalization,
+    };
+  }
+
+  // ---- events --------------------------------------------------------------------------------------
+
+  private requireSession(): Session {
+    if (!this.session) throw new TryOnError('not-mounted', '<tryon-viewer> must be connected to the document first.');
+    return this.session;
+  }
+
+  private setStatus(status: ViewerStatus, message?: string): void {
+    this.setAttribute('status', status);
+    if (message) {
+      const text = this.root.querySelector(status === 'error' ? '.error-text' : '.permission-text');
+      if (text) text.textContent = message + (status === 'error' ? '' : ' You can try on with a photo instead.');
+    }
+  }
+
+  private emitReady(): void {
+    const size = this.currentSource?.size();
+    if (!size || !this.currentSource) return;
+    this.readyEmitted = true;
+    this.relayout();
+    this.emit('tryon-ready', { width: size.width, height: size.height, source: this.currentSource.kind, intrinsicsSource: this.resolveIntrinsics(size.width, size.height).source });
+  }
+
+  private emitCalibrationChange(): void {
+    const size = this.currentSource?.size() ?? { width: 640, height: 480 };
+    const { intrinsics, source } = this.resolveIntrinsics(size.width, size.height);
+    const detail: TryOnEventDetail<'tryon-calibration-change'> = {
+      intrinsicsSource: source, fx: intrinsics.fx, fy: intrinsics.fy, cx: intrinsics.cx, cy: intrinsics.cy,
+      width: intrinsics.width, height: intrinsics.height, scaleSource: this.resolveScale().info.source,
+    };
+    const stored = this.profile?.intrinsics;
+    if (source === 'calibrated' && stored) detail.fxStd = stored.fxStd / stored.fx;
+    this.emit('tryon-calibration-change', detail);
+  }
+
+  private emitError(error: TryOnError): void {
+    this.emit('tryon-error', error.toJSON());
+  }
+
+  private emit<K extends TryOnEventName>(name: K, detail: TryOnEventDetail<K>): void {
+    this.dispatchEvent(new CustomEvent(name, { detail, bubbles: true, composed: true }));
+  }
+
+  // Typed listeners: viewer.addEventListener('tryon-fit', (e) => e.detail.faceWidth).
+  declare addEventListener: <K extends keyof (TryOnEventMap & HTMLElementEventMap)>(
+    type: K, listener: (this: TryOnViewer, ev: (TryOnEventMap & HTMLElementEventMap)[K]) => unknown, options?: boolean | AddEventListenerOptions,
+  ) => void;
+}
