@@ -12,7 +12,7 @@
  */
 import { TryOnError } from '../core/errors.js';
 import type { Intrinsics, Vec2 } from '../math/types.js';
-import { ID1_CARD_MM, rectangleAspect } from './card-scale.js';
+import { ID1_CARD_MM, cardPoseFromCorners, rectangleAspect } from './card-scale.js';
 import { loadOpenCV } from './opencv.js';
 import type { ImageLike } from './light.js';
 
@@ -446,6 +446,26 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
       }
     }
 
+    // Bright-blob passes: the card's light face against a darker surround (Otsu and two higher levels),
+    // opened to cut thin bridges to hair or background.
+    const bin = keep(new cv.Mat());
+    const otsu = cv.threshold(blurred, bin, 0, 255, cv.THRESH_BINARY + cv.THRESH_OTSU);
+    for (const level of [otsu, otsu + (255 - otsu) / 3, otsu + (2 * (255 - otsu)) / 3]) {
+      cv.threshold(blurred, bin, level, 255, cv.THRESH_BINARY);
+      cv.morphologyEx(bin, bin, cv.MORPH_OPEN, kernel);
+      cv.findContours(bin, contours, hierarchy, cv.RETR_EXTERNAL, cv.CHAIN_APPROX_SIMPLE);
+      const n = contours.size();
+      for (let i = 0; i < n; i++) {
+        const c = contours.get(i);
+        try {
+          const area = Math.abs(cv.contourArea(c));
+          if (area >= minArea * 0.7 && area <= maxArea * 1.3) contourSets.push(Array.from(c.data32S as Int32Array));
+        } finally {
+          c.delete();
+        }
+      }
+    }
+
     // Lightly smoothed float copy for the sub-pixel step (sigma 1 px).
     const fine = keep(new cv.Mat());
     cv.GaussianBlur(gray, fine, new cv.Size(5, 5), 1, 1, cv.BORDER_DEFAULT);
@@ -469,7 +489,13 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
           cv.approxPolyDP(hull, approx, eps * peri, true);
           if (approx.rows === 4) break;
         }
-        if (approx.rows !== 4 || !cv.isContourConvex(approx)) continue;
+        if (approx.rows !== 4 || !cv.isContourConvex(approx)) {
+          if (options.debug) {
+            const r2 = cv.boundingRect(hull);
+            options.debug(`contour bbox ${r2.x + rx},${r2.y + ry},${r2.width}x${r2.height}: ${approx.rows} vertices`);
+          }
+          continue;
+        }
         quads++;
         const d = approx.data32S as Int32Array;
         const quad = orderCorners([0, 1, 2, 3].map((k) => ({ x: d[2 * k]!, y: d[2 * k + 1]! })));
@@ -478,7 +504,16 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
         const full = quad.map((p) => ({ x: p.x + rx, y: p.y + ry }));
         const aspect = rectangleAspect(full, K);
         const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
-        if (!(aspectErr <= tol * 1.5)) continue;
+        // Small quads make the perspective-corrected aspect unreliable before refinement: also let through
+        // quads whose plain side ratio is roughly card-like; the refined corners decide.
+        const sideRatio =
+          (Math.hypot(full[1]!.x - full[0]!.x, full[1]!.y - full[0]!.y) + Math.hypot(full[2]!.x - full[3]!.x, full[2]!.y - full[3]!.y)) /
+          (Math.hypot(full[3]!.x - full[0]!.x, full[3]!.y - full[0]!.y) + Math.hypot(full[2]!.x - full[1]!.x, full[2]!.y - full[1]!.y));
+        const ratio = Math.max(sideRatio, 1 / sideRatio) / CARD_ASPECT;
+        if (!(aspectErr <= tol * 1.5) && !(ratio > 0.7 && ratio < 1.4)) {
+          options.debug?.(`quad ${JSON.stringify(full.map((p) => [p.x, p.y]))} rejected: aspect ${aspect.toFixed(3)}`);
+          continue;
+        }
         // Skip near-duplicates (inner and outer side of one dilated edge, the same card at each threshold).
         if (cands.some((o) => o.quad.every((p, k) => Math.hypot(p.x - quad[k]!.x, p.y - quad[k]!.y) < 1.5))) continue;
         cands.push({ quad, aspectErr, area: qa });
@@ -506,12 +541,20 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
       const full = ref.corners.map((p) => ({ x: p.x + rx, y: p.y + ry })) as CardQuad;
       const aspect = rectangleAspect(full, K);
       const aspectErr = Math.abs(aspect / CARD_ASPECT - 1);
-      if (!(aspectErr <= tol)) {
-        log?.(`refined aspect error ${aspectErr.toFixed(3)} too large`);
+      // The card model fitted to the corners: its reprojection error is the aspect mismatch in pixels,
+      // meaningful at any card size (the aspect ratio itself is noisy for small, tilted cards).
+      let fitPx = Infinity;
+      try {
+        fitPx = cardPoseFromCorners(full, K).reprojectionErrorPx;
+      } catch {
+        fitPx = Infinity;
+      }
+      if (!(aspectErr <= tol) && !(fitPx <= 0.75)) {
+        log?.(`refined aspect error ${aspectErr.toFixed(3)}, card fit ${fitPx.toFixed(2)} px: too large`);
         continue;
       }
-      const confidence =
-        Math.min(1, ref.support / 0.9) * Math.exp(-((aspectErr / (tol / 2)) ** 2)) * Math.exp(-((ref.residual / 0.6) ** 2));
+      const shape = Math.min(aspectErr / (tol / 2), fitPx / 0.5);
+      const confidence = Math.min(1, ref.support / 0.9) * Math.exp(-(shape ** 2)) * Math.exp(-((ref.residual / 0.6) ** 2));
       // Prefer confident, then larger quads (the outer border over a printed inner box).
       const score = confidence * (1 + 0.2 * Math.sqrt(quadArea(full) / (rw * rh)));
       const bestScore = best ? best.confidence * (1 + 0.2 * Math.sqrt(quadArea(best.corners) / (rw * rh))) : -1;
