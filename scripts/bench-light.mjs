@@ -251,7 +251,7 @@ function table(kind) {
 console.log(table('face'));
 console.log(table('hand'));
 console.log('\nErrors are averaged over the detections found both raw and normalised at that level; "normalised"');
-console.log('counts frames where normalizeLight applied a gain (mean luma below the 80 threshold); elsewhere');
+console.log('counts frames where normalizeLight applied a gain (mean luma below its dim threshold, default 40); elsewhere');
 console.log('the normalised column equals raw. ms/frame is at the photo\'s own resolution.');
 console.log(`normalizeLight on a 640x480 frame (median of 50): in place ${out.vgaInPlaceMs.toFixed(2)} ms, copying ${out.vgaCopyMs.toFixed(2)} ms`);
 if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify({ conditions, ...out }, null, 1));

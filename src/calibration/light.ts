@@ -6,14 +6,15 @@
  *
  * Pure functions on ImageData-like objects (`{ data, width, height }`, RGBA, 8 bits per channel): no DOM,
  * safe in Node, in a Worker and on the main thread. One pass through a 256-entry lookup table per channel
- * value; a 640x480 frame takes about 1-3 ms (see docs/scale.md and scripts/bench-light.mjs).
+ * value; a 640x480 frame takes about 2-5 ms (see docs/scale.md and scripts/bench-light.mjs).
  *
  * Defaults and why:
  * - `target` 128: mid-grey, the mean the gain maps the frame to (before clamping).
- * - `dimThreshold` 80: frames whose mean luma is below 80/255 are normalised. Normal indoor webcam frames
- *   sit around 90-140; the bench showed MediaPipe is unaffected by normalisation on bright frames and
- *   starts losing detections on raw frames below a mean of about 20-30, so a threshold well above that
- *   costs nothing and leaves well-lit frames untouched (bit-exact).
+ * - `dimThreshold` 40: frames whose mean luma is below 40/255 are normalised. scripts/bench-light.mjs
+ *   (docs/scale.md) found raw MediaPipe detection intact down to a mean of about 30-50 and failing below
+ *   (faces from about 29, hands from about 30), while normalising moderately dim frames (mean 45-80)
+ *   occasionally cost a detection (a small turned face in the group photo); 40 keeps the gain where it
+ *   helps and leaves ordinary frames bit-exact.
  * - `maxGain` 8: caps noise amplification on an almost black frame (a mean of 16 reaches 128; darker
  *   frames are brightened only 8x).
  */
@@ -28,7 +29,7 @@ export interface ImageLike {
 export interface LightOptions {
   /** Mean luma the frame is scaled to (0-255). Default 128. */
   target?: number;
-  /** Frames with a mean luma below this are normalised (0-255). Default 80. */
+  /** Frames with a mean luma below this are normalised (0-255). Default 40. */
   dimThreshold?: number;
   /** Largest gain applied. Default 8. */
   maxGain?: number;
@@ -50,7 +51,7 @@ export interface LightResult {
   meanBefore: number;
 }
 
-export const LIGHT_DEFAULTS = { target: 128, dimThreshold: 80, maxGain: 8 } as const;
+export const LIGHT_DEFAULTS = { target: 128, dimThreshold: 40, maxGain: 8 } as const;
 
 function checkImage(image: ImageLike): void {
   if (
@@ -92,7 +93,7 @@ export function meanLuma(image: ImageLike, step = 1): number {
   return sum / (1024 * count);
 }
 
-/** Whether the frame's mean luma is below `threshold` (default 80). */
+/** Whether the frame's mean luma is below `threshold` (default 40). */
 export function isDim(image: ImageLike, threshold: number = LIGHT_DEFAULTS.dimThreshold, step = 1): boolean {
   return meanLuma(image, step) < threshold;
 }

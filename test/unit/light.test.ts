@@ -62,10 +62,10 @@ describe('meanLuma', () => {
 
 describe('isDim and lightGain', () => {
   it('compares with the documented threshold', () => {
-    expect(isDim(solid(2, 2, 79, 79, 79))).toBe(true);
-    expect(isDim(solid(2, 2, 81, 81, 81))).toBe(false);
+    expect(isDim(solid(2, 2, 39, 39, 39))).toBe(true);
+    expect(isDim(solid(2, 2, 41, 41, 41))).toBe(false);
     expect(isDim(solid(2, 2, 100, 100, 100), 120)).toBe(true);
-    expect(LIGHT_DEFAULTS.dimThreshold).toBe(80);
+    expect(LIGHT_DEFAULTS.dimThreshold).toBe(40);
   });
 
   it('gain = target / mean, capped', () => {
@@ -78,14 +78,14 @@ describe('isDim and lightGain', () => {
 
 describe('normalizeLight', () => {
   it('brings a dim frame to the target mean, per channel, in place', () => {
-    const img = solid(8, 8, 40, 30, 20);
+    const img = solid(8, 8, 30, 25, 20);
     const m = meanLuma(img);
     const res = normalizeLight(img);
     expect(res.applied).toBe(true);
     expect(res.meanBefore).toBeCloseTo(m, 9);
     expect(res.gain).toBeCloseTo(128 / m, 9);
-    expect(img.data[0]).toBe(Math.round(40 * res.gain));
-    expect(img.data[1]).toBe(Math.round(30 * res.gain));
+    expect(img.data[0]).toBe(Math.round(30 * res.gain));
+    expect(img.data[1]).toBe(Math.round(25 * res.gain));
     expect(img.data[2]).toBe(Math.round(20 * res.gain));
     expect(img.data[3]).toBe(255);
     expect(Math.abs(meanLuma(img) - 128)).toBeLessThan(1);
@@ -121,7 +121,7 @@ describe('normalizeLight', () => {
   });
 
   it('copying variant leaves the input untouched and gives the same pixels', () => {
-    const img = noise(32, 24, 0, 70, 11);
+    const img = noise(32, 24, 0, 50, 11);
     const before = img.data.slice();
     const copy = normalizedLightCopy(img);
     expect(Array.from(img.data)).toEqual(Array.from(before));
