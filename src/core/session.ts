@@ -10,6 +10,7 @@ import type { FaceState, FrameState, HandState, IntrinsicsSource, ScaleInfo, Tra
 import type { Intrinsics, Vec2 } from '../math/types.js';
 import type { ItemInstance, ItemPlugin, ProductBase, SizeOption } from '../items/contract.js';
 import { loadItemPlugin } from '../items/registry.js';
+import { object } from '../items/spec-validation.js';
 import { poseToMatrix } from '../items/pose.js';
 import { createHeadOccluder, HEAD_ELLIPSOID } from '../render/occluder.js';
 import type { Stage } from '../render/stage.js';
@@ -145,7 +146,7 @@ export class Session {
 
   async mount(spec: unknown, resolveAsset: (p: string) => string): Promise<void> {
     const token = ++this.mountToken;
-    const plugin = await loadItemPlugin((spec as { type?: unknown } | null)?.type);
+    const plugin = await loadItemPlugin(object(spec, '').type);
     const product = plugin.validate(spec);
     const abort = new AbortController();
     const instance = plugin.create(product, {

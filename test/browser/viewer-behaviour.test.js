@@ -1,0 +1,175 @@
+// <tryon-viewer> in a real browser: the live (fake) camera, photo mode, and every bad input the issue lists.
+import '/dist/define.js';
+import { assert, assertEqual } from './helpers/assert.js';
+
+const FACE = '/assets/media/faces/face_frontal_earrings_facepaint_cc0.png';
+const NO_FACE = '/assets/media/hands/hand_thumb_up.jpg';
+
+const GLASSES = {
+  type: 'glasses', id: 'classic', units: 'mm',
+  sizes: [
+    { id: 'S', lensWidth: 50, bridgeWidth: 18, templeLength: 140, frameWidth: 130, lensHeight: 38 },
+    { id: 'M', lensWidth: 52, bridgeWidth: 18, templeLength: 145, frameWidth: 135, lensHeight: 40 },
+  ],
+};
+
+function makeViewer(attrs = {}) {
+  const viewer = document.createElement('tryon-viewer');
+  viewer.setAttribute('asset-base', '/assets/');
+  for (const [k, v] of Object.entries(attrs)) viewer.setAttribute(k, v);
+  viewer.style.width = '480px';
+  viewer.style.height = '360px';
+  document.body.append(viewer);
+  return viewer;
+}
+
+function waitFor(target, name, predicate = () => true, timeout = 60000) {
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`no ${name} within ${timeout} ms`)), timeout);
+    target.addEventListener(name, function handler(e) {
+      if (!predicate(e)) return;
+      clearTimeout(timer);
+      target.removeEventListener(name, handler);
+      resolve(e);
+    });
+  });
+}
+
+async function rejection(promise) {
+  try {
+    await promise;
+  } catch (error) {
+    return error;
+  }
+  throw new Error('expected a rejection');
+}
+
+const glassesGroup = (viewer) => viewer.stage.root.children.find((c) => c.name.startsWith('tryon-glasses'));
+
+describe('<tryon-viewer>', function () {
+  this.timeout(180000);
+
+  it('tracks the live (fake) camera, mirrors the selfie view and stops the camera when removed', async () => {
+    const viewer = makeViewer();
+    try {
+      const ready = waitFor(viewer, 'tryon-ready');
+      const tracking = waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'tracking');
+      await viewer.mount(GLASSES);
+      const detail = (await ready).detail;
+      assertEqual(detail.source, 'camera');
+      assertEqual(detail.intrinsicsSource, 'prior');
+      await tracking;
+      assertEqual(viewer.getAttribute('tracking'), 'tracking');
+      assert(viewer.hasAttribute('mirrored'), 'the user-facing camera is mirrored');
+      const fit = await waitFor(viewer, 'tryon-fit');
+      assert(fit.detail.pupillaryDistance > 45 && fit.detail.pupillaryDistance < 80, `PD ${fit.detail.pupillaryDistance}`);
+      assert(glassesGroup(viewer).visible, 'glasses are shown on the tracked face');
+    } finally {
+      const stream = viewer.shadowRoot.querySelector('video').srcObject;
+      viewer.remove();
+      assert(stream, 'the camera stream was attached');
+      for (const track of stream.getTracks()) assertEqual(track.readyState, 'ended', 'camera track stopped');
+    }
+    assertEqual(viewer.stage, null, 'GPU resources are released');
+  });
+
+  it('rejects an invalid spec with the JSON path and keeps the previous product', async () => {
+    const viewer = makeViewer({ src: FACE });
+    try {
+      await viewer.mount(GLASSES);
+      const cases = [
+        [{ ...GLASSES, type: 'monocle' }, 'type'],
+        [{ ...GLASSES, sizes: [GLASSES.sizes[0], { ...GLASSES.sizes[1], id: 'S' }] }, 'sizes[1].id'],
+        [{ ...GLASSES, sizes: [GLASSES.sizes[0], { ...GLASSES.sizes[1], lensWidth: undefined }] }, 'sizes[1].lensWidth'],
+        [{ ...GLASSES, sizes: [{ ...GLASSES.sizes[0], bridgeWidth: -2 }] }, 'sizes[0].bridgeWidth'],
+        [{ ...GLASSES, units: 'cm' }, 'units'],
+        [null, ''],
+      ];
+      for (const [spec, path] of cases) {
+        const event = waitFor(viewer, 'tryon-error');
+        const error = await rejection(viewer.mount(spec));
+        assertEqual(error.code, 'invalid-spec', `code for ${path}`);
+        assertEqual(error.path, path, 'JSON path');
+        assert(error.message.includes(path || '(root)'), `message names the path: ${error.message}`);
+        assertEqual((await event).detail.code, 'invalid-spec');
+        assertEqual(viewer.product.id, 'classic', 'previous product stays');
+      }
+      const bad = await rejection(viewer.setSize('XL'));
+      assertEqual(bad.code, 'unknown-size');
+      await viewer.setSize('M');
+      assertEqual(viewer.size, 'M');
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('names the URL of a model that fails to load', async () => {
+    const viewer = makeViewer({ src: FACE, 'asset-base': '/no-such-assets/' });
+    try {
+      const error = await rejection(viewer.mount(GLASSES));
+      assertEqual(error.code, 'asset-load-failed');
+      assert(error.url && error.url.endsWith('/no-such-assets/models/face_landmarker.task'), `url ${error.url}`);
+      assert(/asset-base|self-host/.test(error.message), `message says what to do: ${error.message}`);
+      assertEqual(viewer.product, null);
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('shows the permission slot when the camera is denied, then works in photo mode', async () => {
+    const original = navigator.mediaDevices.getUserMedia;
+    navigator.mediaDevices.getUserMedia = () => Promise.reject(new DOMException('Permission denied', 'NotAllowedError'));
+    const viewer = makeViewer();
+    try {
+      const denied = waitFor(viewer, 'tryon-error', (e) => e.detail.code === 'camera-denied');
+      await viewer.mount(GLASSES);
+      await denied;
+      assertEqual(viewer.status, 'camera-denied');
+      const overlay = viewer.shadowRoot.querySelector('[part="permission"]');
+      assertEqual(getComputedStyle(overlay).display, 'flex', 'permission overlay visible');
+      assert(overlay.querySelector('button'), 'offers photo mode');
+      const tracking = waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'tracking');
+      viewer.src = FACE;
+      await tracking;
+      assertEqual(viewer.status, 'running');
+      assertEqual(getComputedStyle(overlay).display, 'none');
+    } finally {
+      navigator.mediaDevices.getUserMedia = original;
+      viewer.remove();
+    }
+  });
+
+  it('hides the item and reports tracking when there is no face', async () => {
+    const viewer = makeViewer({ src: NO_FACE });
+    try {
+      const searching = waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'searching');
+      await viewer.mount(GLASSES);
+      await searching;
+      await new Promise((r) => setTimeout(r, 1500));
+      assert(!glassesGroup(viewer).visible, 'no face: glasses hidden');
+      const hint = viewer.shadowRoot.querySelector('[part="hint"]');
+      assertEqual(getComputedStyle(hint).display, 'block', 'the hint asks the shopper to look at the camera');
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('reports a lost WebGL context and keeps tracking', async () => {
+    const viewer = makeViewer({ src: FACE });
+    try {
+      await viewer.mount(GLASSES);
+      const gl = viewer.stage.renderer.getContext();
+      const ext = gl.getExtension('WEBGL_lose_context');
+      const lost = waitFor(viewer, 'tryon-error', (e) => e.detail.code === 'webgl-unavailable');
+      ext.loseContext();
+      await lost;
+      viewer.src = NO_FACE;
+      await waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state !== 'tracking');
+      ext.restoreContext();
+      await new Promise((r) => setTimeout(r, 500));
+      assert(!viewer.stage.isContextLost, 'context restored');
+    } finally {
+      viewer.remove();
+    }
+  });
+});
