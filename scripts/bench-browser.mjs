@@ -1,0 +1,70 @@
+// Shared by scripts/record-landmarks.mjs and scripts/bench.mjs: the repository's static server
+// (scripts/serve.mjs on a free port) and headless system Chromium through playwright-core, with SwiftShader
+// WebGL and the fake camera playing the repository's 640x480 clip. See ../shared/TOOLCHAIN.md.
+import { spawn } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+export const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+export const FAKE_CAMERA = join(REPO, 'assets/media/video/face_thumbsup_dim_640x480_30fps.mjpeg');
+const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
+
+/** Starts scripts/serve.mjs on a free port; resolves { origin, close }. */
+export function startServer() {
+  return new Promise((resolveStart, reject) => {
+    const child = spawn(process.execPath, [join(REPO, 'scripts/serve.mjs')], {
+      env: { ...process.env, PORT: '0', HOST: '127.0.0.1' },
+      stdio: ['ignore', 'pipe', 'inherit'],
+    });
+    let buffer = '';
+    const timer = setTimeout(() => reject(new Error('serve.mjs did not start within 10 s')), 10000);
+    child.stdout.on('data', (chunk) => {
+      buffer += chunk;
+      const m = /http:\/\/([\d.]+):(\d+)\//.exec(buffer);
+      if (m) {
+        clearTimeout(timer);
+        child.stdout.removeAllListeners('data');
+        child.stdout.resume();
+        resolveStart({ origin: `http://${m[1]}:${m[2]}`, close: () => child.kill('SIGTERM') });
+      }
+    });
+    child.on('exit', (code) => reject(new Error(`serve.mjs exited (${code})`)));
+  });
+}
+
+/** Headless Chromium and a page on the bench page of the local server. */
+export async function openBenchPage() {
+  for (const need of [CHROMIUM, FAKE_CAMERA]) {
+    if (!existsSync(need)) throw new Error(`${need} is missing (Chromium: apt-get install -y chromium; media: npm run assets)`);
+  }
+  const server = await startServer();
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    args: [
+      '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+      '--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream',
+      `--use-file-for-fake-video-capture=${FAKE_CAMERA}`,
+    ],
+  });
+  const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+  const quiet = /^(?:[IW]\d{4} |Graph (?:successfully started|finished closing)|INFO: Created TensorFlow Lite|.*GPU stall due to ReadPixels)/;
+  page.on('console', (msg) => {
+    if (msg.type() === 'error' || process.env.BENCH_VERBOSE) {
+      if (!quiet.test(msg.text())) console.error(`[page] ${msg.text()}`);
+    }
+  });
+  page.on('pageerror', (e) => console.error(`[page error] ${e.message}`));
+  await page.goto(`${server.origin}/scripts/bench-page.html`);
+  return {
+    page,
+    origin: server.origin,
+    async close() {
+      await browser.close().catch(() => {});
+      server.close();
+    },
+  };
+}
