@@ -27,9 +27,12 @@ export type { Stage } from './render/stage.js';
 
 import type { TryOnViewer } from './elements/viewer.js';
 import type { TryOnSizePicker } from './elements/size-picker.js';
+import type { TryOnEventMap } from './core/events.js';
 declare global {
   interface HTMLElementTagNameMap {
     'tryon-viewer': TryOnViewer;
     'tryon-size-picker': TryOnSizePicker;
   }
+  // The viewer's events bubble and are composed: listeners on document or a parent are typed too.
+  interface GlobalEventHandlersEventMap extends TryOnEventMap {}
 }

@@ -17,6 +17,19 @@ button[aria-pressed="true"] { border-color: var(--tryon-accent-strong, #111); bo
 small { display: block; opacity: 0.7; font-size: 0.8em; }
 `;
 
+/**
+ * Size buttons for a viewer's mounted product.
+ *
+ * @tag tryon-size-picker
+ * @attr for - id of the <tryon-viewer> to control.
+ * @csspart list - The list of sizes.
+ * @csspart option - Each size button.
+ * @csspart selected - The selected size's button.
+ * @cssprop --tryon-picker-gap - Gap between buttons.
+ * @cssprop --tryon-picker-border - Button border colour.
+ * @cssprop --tryon-picker-background - Button background.
+ * @cssprop --tryon-accent-strong - Border of the selected button.
+ */
 export class TryOnSizePicker extends ElementBase {
   static get observedAttributes(): string[] {
     return ['for'];

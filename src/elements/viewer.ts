@@ -53,9 +53,55 @@ const TEMPLATE = `
 /** Base class that exists where HTMLElement does not (server-side rendering imports this module). */
 const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
 
+/**
+ * Shows the camera, a photo or a clip with the mounted product drawn over it at true physical size.
+ *
+ * @tag tryon-viewer
+ * @attr src - Image or video URL to try on instead of the camera (photo mode).
+ * @attr asset-base - Folder with models/, mediapipe/wasm/ and opencv/ (docs/self-hosting.md).
+ * @attr mirror - auto (default: mirror the live user-facing camera), true or false.
+ * @attr facing - user (default) or environment.
+ * @attr fit - cover (default) or contain: how the image fills the element.
+ * @attr worker-url - URL of tracking-worker.js (default: beside the SDK module).
+ * @attr light-normalization - auto (default), on or off.
+ * @attr storage - Calibration storage: auto (default), indexeddb, localstorage or memory.
+ * @attr status - Reflected: idle, starting, running, camera-denied, camera-unavailable, error.
+ * @attr tracking - Reflected: idle, searching, tracking, lost.
+ * @attr source - Reflected: camera, image or video.
+ * @attr mirrored - Reflected: present when the view is mirrored.
+ * @fires tryon-ready - The source runs and its first frame was tracked. Detail: TryOnReadyDetail.
+ * @fires tryon-size-change - A product was mounted or its size changed. Detail: {productId, from, to}.
+ * @fires tryon-tracking-change - Face tracking state changed. Detail: {state, reason?}.
+ * @fires tryon-fit - Fit measurements (mm), at most four times a second. Detail: TryOnFitDetail.
+ * @fires tryon-calibration-change - The intrinsics or scale in force changed. Detail: TryOnCalibrationChangeDetail.
+ * @fires tryon-error - A TryOnError was reported. Detail: {code, message, path?, url?}.
+ * @slot - Extra content over the view (for example your own buttons).
+ * @slot hint - Shown while no face is tracked. Default: "Look straight at the camera".
+ * @slot starting - Shown while the camera starts.
+ * @slot permission - Shown when the camera is denied or unavailable. Default: a photo-mode file picker.
+ * @slot error - Shown on a fatal error (no WebGL).
+ * @csspart layer - The mirrored layer holding video, image and canvas.
+ * @csspart video - The camera or clip.
+ * @csspart image - The photo in photo mode.
+ * @csspart canvas - The WebGL canvas.
+ * @csspart hint - The no-face hint bubble.
+ * @csspart starting - The starting overlay.
+ * @csspart permission - The camera-denied overlay.
+ * @csspart photo-button - The default "Choose a photo" button.
+ * @csspart error - The fatal-error overlay.
+ * @cssprop --tryon-aspect-ratio - Element aspect ratio (default 4 / 3).
+ * @cssprop --tryon-background - Background behind the media (default #111).
+ * @cssprop --tryon-foreground - Text colour of overlays (default #fff).
+ * @cssprop --tryon-font - Font of overlays.
+ * @cssprop --tryon-overlay-background - Overlay backdrop.
+ * @cssprop --tryon-hint-background - Hint bubble background.
+ * @cssprop --tryon-accent - Button background.
+ * @cssprop --tryon-button-foreground - Button text colour.
+ * @cssprop --tryon-radius - Corner radius of buttons.
+ */
 export class TryOnViewer extends ElementBase {
   static get observedAttributes(): string[] {
-    return ['src', 'asset-base', 'mirror', 'facing', 'fit', 'worker-url', 'light-normalization'];
+    return ['src', 'asset-base', 'mirror', 'facing', 'fit', 'worker-url', 'light-normalization', 'storage'];
   }
 
   private stageInstance: Stage | null = null;
@@ -236,6 +282,7 @@ export class TryOnViewer extends ElementBase {
     if (old === value || !this.isConnected) return;
     if (name === 'src' || name === 'facing') void this.startSource();
     else if (name === 'mirror' || name === 'fit') this.relayout();
+    else if (name === 'storage') this.store = null;
     else if (name === 'asset-base' || name === 'worker-url' || name === 'light-normalization') {
       const product = this.session?.product;
       if (product) void this.session?.ensureTrackers([]).catch((e: unknown) => this.emitError(toTryOnError(e, 'asset-load-failed', 'Could not restart tracking')));

@@ -5,7 +5,7 @@
  * source pixels. Nothing leaves the device: the worker only fetches the model and wasm files.
  */
 import { FaceLandmarker, FilesetResolver, HandLandmarker } from '@mediapipe/tasks-vision';
-import { meanLuma, normalizeLight } from '../../calibration/light.js';
+import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../../calibration/light.js';
 import type { FromWorker, ToWorker, TrackedFace, TrackedHand, TrackerFrame, TrackerInit } from '../protocol.js';
 
 interface WorkerScope {
@@ -92,7 +92,7 @@ function measureLight(bitmap: ImageBitmap): number | null {
   if (!probe) return null;
   probe.drawImage(bitmap, 0, 0, 64, 48);
   const mean = meanLuma(probe.getImageData(0, 0, 64, 48));
-  dim = mean < 80;
+  dim = mean < LIGHT_DEFAULTS.dimThreshold;
   return mean;
 }
 
