@@ -1,0 +1,295 @@
+// Rendering helpers for the calibration end-to-end test (test/browser/calibration-e2e.test.js): a three.js
+// camera whose projection is a known OpenCV K, a blurred room-like backdrop, soft lights, the rigged WebXR
+// generic hand (../shared/media/hand3d) posed by forward kinematics, and a real hand photo as a textured
+// plane. Everything renders through SwiftShader WebGL in headless Chromium and is read back as ImageData.
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+
+export const HAND_GLB = '/assets/media/hand3d/generic-hand_right.glb';
+
+/**
+ * A camera at the origin looking down -Z (+Y up) that projects exactly as OpenCV does with K:
+ * u = fx X/(-Z) + cx, v = cy - fy Y/(-Z), with u, v in continuous pixel coordinates (the pixel with index
+ * (i, j) covers [i, i+1) x [j, j+1), i.e. its centre is at i + 0.5).
+ * P = [[2fx/W,0,1-2cx/W,0],[0,2fy/H,2cy/H-1,0],[0,0,-(f+n)/(f-n),-2fn/(f-n)],[0,0,-1,0]].
+ */
+export function cameraFromK(K, near = 0.01, far = 20) {
+  const { fx, fy, cx, cy, width: W, height: H } = K;
+  const cam = new THREE.PerspectiveCamera(50, W / H, near, far);
+  const m = new THREE.Matrix4().set(
+    (2 * fx) / W, 0, 1 - (2 * cx) / W, 0,
+    0, (2 * fy) / H, (2 * cy) / H - 1, 0,
+    0, 0, -(far + near) / (far - near), (-2 * far * near) / (far - near),
+    0, 0, -1, 0,
+  );
+  cam.position.set(0, 0, 0);
+  cam.quaternion.identity();
+  cam.updateMatrixWorld(true);
+  cam.projectionMatrix.copy(m);
+  cam.projectionMatrixInverse.copy(m).invert();
+  // Keep three from rebuilding the matrix from fov/aspect.
+  cam.updateProjectionMatrix = () => {};
+  return cam;
+}
+
+/** Pixel (continuous coordinates) of a camera-space point through three.js's own projection. */
+export function projectThree(camera, K, p) {
+  const v = new THREE.Vector3(p.x, p.y, p.z).project(camera);
+  return { x: ((v.x + 1) / 2) * K.width, y: ((1 - v.y) / 2) * K.height };
+}
+
+/** A WebGLRenderer on its own canvas (SwiftShader here), W x H, pixel ratio 1, readable after render. */
+export function createRenderer(width, height) {
+  const canvas = document.createElement('canvas');
+  canvas.width = width;
+  canvas.height = height;
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(width, height, false);
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+  renderer.toneMapping = THREE.NoToneMapping;
+  const read = new OffscreenCanvas(width, height);
+  const ctx = read.getContext('2d', { willReadFrequently: true });
+  return {
+    renderer,
+    /** Renders and returns the frame as ImageData (rows top to bottom). */
+    renderToImageData(scene, camera) {
+      renderer.render(scene, camera);
+      ctx.clearRect(0, 0, width, height);
+      ctx.drawImage(renderer.domElement, 0, 0);
+      return ctx.getImageData(0, 0, width, height);
+    },
+    dispose() {
+      renderer.dispose();
+      renderer.forceContextLoss();
+    },
+  };
+}
+
+/** A blurred room-like picture (wall gradient, window, door, shelf, lamp, sofa), as a canvas. */
+export function roomBackdropCanvas(seed = 1, width = 1024, height = 640) {
+  let s = seed >>> 0;
+  const rand = () => ((s = (s * 1664525 + 1013904223) >>> 0) / 4294967296);
+  const c = document.createElement('canvas');
+  c.width = width;
+  c.height = height;
+  const g = c.getContext('2d');
+  const wall = g.createLinearGradient(0, 0, width * 0.3, height);
+  wall.addColorStop(0, '#c9bfae');
+  wall.addColorStop(0.6, '#a89c88');
+  wall.addColorStop(1, '#6f6556');
+  g.fillStyle = wall;
+  g.fillRect(0, 0, width, height);
+  g.filter = 'blur(14px)';
+  // floor
+  g.fillStyle = '#5b4a3a';
+  g.fillRect(0, height * 0.78, width, height * 0.22);
+  // window with light
+  const win = g.createLinearGradient(0, 0, 0, height * 0.5);
+  win.addColorStop(0, '#eef3f8');
+  win.addColorStop(1, '#b9c8d6');
+  g.fillStyle = win;
+  g.fillRect(width * (0.55 + 0.1 * rand()), height * 0.12, width * 0.25, height * 0.42);
+  // door
+  g.fillStyle = '#7a5b3f';
+  g.fillRect(width * 0.08, height * 0.2, width * 0.14, height * 0.6);
+  // shelf with books
+  g.fillStyle = '#4a3b2d';
+  g.fillRect(width * 0.3, height * 0.35, width * 0.2, height * 0.03);
+  for (let i = 0; i < 9; i++) {
+    g.fillStyle = `hsl(${Math.floor(360 * rand())}, 45%, ${30 + 30 * rand()}%)`;
+    g.fillRect(width * (0.305 + 0.021 * i), height * (0.27 + 0.02 * rand()), width * 0.017, height * 0.08);
+  }
+  // sofa
+  g.fillStyle = '#3f4f63';
+  g.fillRect(width * 0.35, height * 0.6, width * 0.45, height * 0.2);
+  // lamp glow
+  const lamp = g.createRadialGradient(width * 0.88, height * 0.3, 5, width * 0.88, height * 0.3, width * 0.12);
+  lamp.addColorStop(0, 'rgba(255,240,200,0.9)');
+  lamp.addColorStop(1, 'rgba(255,240,200,0)');
+  g.fillStyle = lamp;
+  g.fillRect(0, 0, width, height);
+  g.filter = 'none';
+  return c;
+}
+
+/**
+ * A scene with the room backdrop on a plane `distance` m behind the camera's view (covering it with a
+ * 20 % margin), a hemisphere fill and two soft directional lights.
+ */
+export function createRoomScene(K, { distance = 3, seed = 1 } = {}) {
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x807466);
+  const tex = new THREE.CanvasTexture(roomBackdropCanvas(seed));
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const w = ((K.width / K.fx) * distance * 1.3) + 0.5;
+  const h = ((K.height / K.fy) * distance * 1.3) + 0.5;
+  const back = new THREE.Mesh(new THREE.PlaneGeometry(Math.max(w, h * 1.6), Math.max(h, w / 1.6)), new THREE.MeshBasicMaterial({ map: tex }));
+  back.position.set(0, 0, -distance);
+  scene.add(back);
+  scene.add(new THREE.HemisphereLight(0xfff3e6, 0x4a4038, 1.4));
+  const key = new THREE.DirectionalLight(0xfff0e0, 1.6);
+  key.position.set(-0.6, 0.8, 1);
+  scene.add(key);
+  const rim = new THREE.DirectionalLight(0xdde6ff, 0.5);
+  rim.position.set(0.8, -0.2, 0.5);
+  scene.add(rim);
+  scene.add(new THREE.AmbientLight(0xffffff, 0.25));
+  return scene;
+}
+
+const FINGERS = {
+  thumb: ['thumb-metacarpal', 'thumb-phalanx-proximal', 'thumb-phalanx-distal', 'thumb-tip'],
+  index: ['index-finger-metacarpal', 'index-finger-phalanx-proximal', 'index-finger-phalanx-intermediate', 'index-finger-phalanx-distal', 'index-finger-tip'],
+  middle: ['middle-finger-metacarpal', 'middle-finger-phalanx-proximal', 'middle-finger-phalanx-intermediate', 'middle-finger-phalanx-distal', 'middle-finger-tip'],
+  ring: ['ring-finger-metacarpal', 'ring-finger-phalanx-proximal', 'ring-finger-phalanx-intermediate', 'ring-finger-phalanx-distal', 'ring-finger-tip'],
+  pinky: ['pinky-finger-metacarpal', 'pinky-finger-phalanx-proximal', 'pinky-finger-phalanx-intermediate', 'pinky-finger-phalanx-distal', 'pinky-finger-tip'],
+};
+
+/**
+ * Loads the rigged WebXR generic right hand and returns
+ * { object, setPose(pose), setArticulation(art), jointsCanonical(), canonicalExtent }.
+ *
+ * The GLB's 25 joints are flat children of `Armature`, each with its own armature-space rest transform, so
+ * rotating one joint does not move the joints after it. setArticulation() therefore does the forward
+ * kinematics itself: for each bend (flex about the axis bone x palm-normal, spread about the palm normal)
+ * it rotates that joint's orientation and the positions and orientations of every joint further along the
+ * chain about the joint's current position, then writes all 25 joints.
+ *
+ * `object` is a Group in the canonical frame: origin at the centroid of the rest joints, +Y from the wrist
+ * to the middle MCP, +Z the palm normal (palm towards +Z), so a zero pose shows the palm to the camera.
+ */
+export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082 } = {}) {
+  const gltf = await new GLTFLoader().loadAsync(url);
+  let mesh = null;
+  gltf.scene.traverse((o) => {
+    if (o.isSkinnedMesh) mesh = o;
+  });
+  if (!mesh) throw new Error(`loadRiggedHand: no skinned mesh in ${url}`);
+  mesh.frustumCulled = false;
+  mesh.material = new THREE.MeshStandardMaterial({ color, roughness: 0.62, metalness: 0 });
+  const bones = new Map(mesh.skeleton.bones.map((b) => [b.name, b]));
+  const rest = new Map([...bones].map(([name, b]) => [name, { p: b.position.clone(), q: b.quaternion.clone() }]));
+  for (const [name, b] of bones) {
+    if (b.parent?.name !== 'Armature') throw new Error(`loadRiggedHand: joint ${name} is not a child of Armature`);
+  }
+  const P = (name) => rest.get(name).p;
+
+  // Canonical frame from the rest joints (armature space).
+  const d = P('middle-finger-phalanx-proximal').clone().sub(P('wrist')).normalize();
+  const tAcross = P('index-finger-phalanx-proximal').clone().sub(P('pinky-finger-phalanx-proximal')).normalize();
+  // Right hand: palm normal = (towards the thumb side) x (towards the fingers).
+  const n = new THREE.Vector3().crossVectors(tAcross, d).normalize();
+  const x = new THREE.Vector3().crossVectors(d, n).normalize();
+  const y = new THREE.Vector3().crossVectors(n, x).normalize();
+  const basis = new THREE.Matrix4().makeBasis(x, y, n); // canonical -> armature
+  const toCanonical = basis.clone().invert(); // armature -> canonical (rotation)
+  const centroid = new THREE.Vector3();
+  for (const r of rest.values()) centroid.add(r.p);
+  centroid.multiplyScalar(1 / rest.size);
+
+  const inner = new THREE.Group(); // armature -> canonical
+  inner.quaternion.setFromRotationMatrix(toCanonical);
+  inner.position.copy(centroid).applyMatrix4(toCanonical).negate();
+  inner.add(gltf.scene);
+  const object = new THREE.Group();
+  object.add(inner);
+
+  const palmNormalArm = n.clone();
+  const state = new Map();
+  const q = new THREE.Quaternion();
+  const v = new THREE.Vector3();
+
+  function rotateChain(chain, start, axis, angleDeg) {
+    if (!angleDeg) return;
+    q.setFromAxisAngle(axis, (angleDeg * Math.PI) / 180);
+    const pivot = state.get(chain[start]).p.clone();
+    for (let k = start; k < chain.length; k++) {
+      const s = state.get(chain[k]);
+      v.copy(s.p).sub(pivot).applyQuaternion(q).add(pivot);
+      s.p.copy(v);
+      s.q.premultiply(q);
+    }
+  }
+
+  function setArticulation(art) {
+    state.clear();
+    for (const [name, r] of rest) state.set(name, { p: r.p.clone(), q: r.q.clone() });
+    for (const [finger, chain] of Object.entries(FINGERS)) {
+      const a = art?.[finger];
+      if (!a) continue;
+      // Bends: thumb at CMC (metacarpal), MCP, IP; fingers at MCP (proximal), PIP, DIP.
+      const bendAt = finger === 'thumb' ? [0, 1, 2] : [1, 2, 3];
+      // Spread first (about the palm normal at the MCP / thumb CMC), then flex from the base outwards.
+      rotateChain(chain, bendAt[0], palmNormalArm, a.spread ?? 0);
+      bendAt.forEach((j, i) => {
+        const bone = state.get(chain[j + 1]).p.clone().sub(state.get(chain[j]).p).normalize();
+        const axis = new THREE.Vector3().crossVectors(bone, palmNormalArm).normalize(); // + curls towards the palm
+        rotateChain(chain, j, axis, a.flex?.[i] ?? 0);
+      });
+    }
+    for (const [name, b] of bones) {
+      const s = state.get(name);
+      b.position.copy(s.p);
+      b.quaternion.copy(s.q);
+    }
+    object.updateMatrixWorld(true);
+  }
+
+  function setPose(pose) {
+    object.position.copy(pose.position);
+    object.quaternion.copy(pose.quaternion);
+    object.updateMatrixWorld(true);
+  }
+
+  /** Current joint positions in the canonical frame (Vector3 by joint name). */
+  function jointsCanonical() {
+    const out = new Map();
+    const m = new THREE.Matrix4().compose(inner.position, inner.quaternion, new THREE.Vector3(1, 1, 1));
+    for (const [name, s] of (state.size ? state : rest)) out.set(name, s.p.clone().applyMatrix4(m));
+    return out;
+  }
+
+  setArticulation(null);
+  // Extent for pose checks: the joints plus the finger tips pushed 1.5 cm outwards (skin around the bones).
+  const joints = jointsCanonical();
+  const canonicalExtent = [...joints.values()].map((p) => p.clone().multiplyScalar(1.12));
+  return { object, mesh, bones, setPose, setArticulation, jointsCanonical, canonicalExtent };
+}
+
+/**
+ * A hand photo as a textured plane: crops `image` to `cropPx` ({x, y, w, h}) and makes a plane whose
+ * scale is `metresPerPx` (so the hand in it has a real size), centred on the crop, facing +Z, the photo's
+ * up along +Y. Returns { object, canonicalExtent (the four corners) }.
+ */
+export function createPhotoPlane(image, cropPx, metresPerPx) {
+  const c = document.createElement('canvas');
+  c.width = Math.round(cropPx.w);
+  c.height = Math.round(cropPx.h);
+  c.getContext('2d').drawImage(image, cropPx.x, cropPx.y, cropPx.w, cropPx.h, 0, 0, c.width, c.height);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  tex.anisotropy = 4;
+  tex.minFilter = THREE.LinearMipmapLinearFilter;
+  const w = c.width * metresPerPx;
+  const h = c.height * metresPerPx;
+  const plane = new THREE.Mesh(new THREE.PlaneGeometry(w, h), new THREE.MeshBasicMaterial({ map: tex, side: THREE.DoubleSide }));
+  const object = new THREE.Group();
+  object.add(plane);
+  const canonicalExtent = [
+    new THREE.Vector3(-w / 2, -h / 2, 0),
+    new THREE.Vector3(w / 2, -h / 2, 0),
+    new THREE.Vector3(w / 2, h / 2, 0),
+    new THREE.Vector3(-w / 2, h / 2, 0),
+  ];
+  return {
+    object,
+    canonicalExtent,
+    size: { w, h },
+    setPose(pose) {
+      object.position.copy(pose.position);
+      object.quaternion.copy(pose.quaternion);
+      object.updateMatrixWorld(true);
+    },
+  };
+}
