@@ -1,0 +1,226 @@
+// Product page: mounts the product in <tryon-viewer>, shows the live fit, and falls back to sample photos
+// when there is no camera. Uses only the SDK's public element API and events.
+import { findProduct, formatPrice, samplePhotos, sizeCode } from './products.js';
+
+const $ = (id) => document.getElementById(id);
+const product = findProduct(new URLSearchParams(location.search).get('id') ?? '');
+
+const SCALE_NAMES = { iris: 'your iris (average size)', card: 'a bank card', profile: 'your saved profile', prior: 'an average face' };
+const INTRINSICS_NAMES = {
+  prior: 'default (uncalibrated)',
+  calibrated: 'calibrated for this camera',
+  explicit: 'set by the shop',
+};
+
+const mm = (v, digits = 0) => (Number.isFinite(v) ? `${v.toFixed(digits)} mm` : '–');
+
+if (!product) {
+  $('not-found').hidden = false;
+  document.title = 'Product not found · TrueSize Optics';
+} else {
+  init(product);
+}
+
+function init(p) {
+  $('product').hidden = false;
+  document.title = `Try on ${p.name} · TrueSize Optics`;
+  $('crumb').textContent = p.name;
+  $('product-name').textContent = p.name;
+  $('product-colour').textContent = `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  $('product-price').textContent = formatPrice(p.price);
+  $('product-description').textContent = p.description;
+  if (p.credit) {
+    const c = $('product-credit');
+    c.hidden = false;
+    c.innerHTML = '';
+    const a = Object.assign(document.createElement('a'), { href: p.credit.licenceUrl, textContent: p.credit.licence });
+    c.append(`${p.credit.text}, `, a, '.');
+  }
+
+  /** @type {HTMLElement & Record<string, any>} */
+  const viewer = $('viewer');
+  let mounted = null; // the mount() promise, once started
+  let selected = p.defaultSize ?? p.sizes[0].id;
+
+  // ---- sizes: the static table, then the live picker once mounted ------------------------------------
+  const tbody = $('size-table').querySelector('tbody');
+  for (const s of p.sizes) {
+    const tr = document.createElement('tr');
+    tr.dataset.size = s.id;
+    tr.innerHTML = `<th scope="row"></th><td>${sizeCode(s)}</td><td>${s.frameWidth} mm</td><td>${s.lensHeight} mm</td>`;
+    tr.querySelector('th').textContent = s.label;
+    tbody.append(tr);
+  }
+  function showSize(id) {
+    selected = id;
+    const s = p.sizes.find((x) => x.id === id) ?? p.sizes[0];
+    for (const tr of tbody.rows) tr.setAttribute('aria-current', String(tr.dataset.size === s.id));
+    $('selected-facts').innerHTML = '';
+    const facts = [
+      ['Selected', `${s.label} (${sizeCode(s)})`],
+      ['Lens width', `${s.lensWidth} mm`],
+      ['Bridge', `${s.bridgeWidth} mm`],
+      ['Temple length', `${s.templeLength} mm`],
+      ['Frame width', `${s.frameWidth} mm`],
+    ];
+    for (const [k, v] of facts) {
+      $('selected-facts').append(Object.assign(document.createElement('dt'), { textContent: k }), Object.assign(document.createElement('dd'), { textContent: v }));
+    }
+    $('fit-frame').textContent = `${s.frameWidth} mm`;
+  }
+  showSize(selected);
+
+  viewer.addEventListener('tryon-size-change', (e) => {
+    showSize(e.detail.to);
+    $('picker-note').hidden = true;
+    clearFit();
+  });
+
+  // ---- fit ------------------------------------------------------------------------------------------
+  // The fit comes every frame and is noisy frame to frame: show an exponential average (about 1 s).
+  let avg = null;
+  function smooth(f) {
+    const keys = ['faceWidth', 'pupillaryDistance'];
+    if (!avg || avg.sizeId !== f.sizeId) avg = { sizeId: f.sizeId, ...Object.fromEntries(keys.map((k) => [k, f[k]])) };
+    else for (const k of keys) if (Number.isFinite(f[k])) avg[k] += 0.12 * (f[k] - avg[k]);
+    return { ...f, faceWidth: avg.faceWidth, pupillaryDistance: avg.pupillaryDistance, frameMinusFace: f.frameWidth - avg.faceWidth };
+  }
+  function clearFit() {
+    avg = null;
+    for (const id of ['fit-face', 'fit-pd', 'fit-diff', 'fit-scale']) $(id).textContent = '–';
+    $('fit-hint').textContent = '';
+  }
+  let lastFitPaint = 0;
+  viewer.addEventListener('tryon-fit', (e) => {
+    const f = smooth(e.detail);
+    const now = performance.now();
+    if (now - lastFitPaint < 200) return; // a readable rate; the event comes every frame
+    lastFitPaint = now;
+    $('fit-face').textContent = mm(f.faceWidth);
+    $('fit-pd').textContent = mm(f.pupillaryDistance, 1);
+    $('fit-frame').textContent = mm(f.frameWidth);
+    const d = f.frameMinusFace;
+    $('fit-diff').textContent = Number.isFinite(d) ? `${d > 0 ? '+' : d < 0 ? '−' : ''}${Math.abs(d).toFixed(0)} mm` : '–';
+    $('fit-scale').textContent = SCALE_NAMES[f.scaleSource] ?? String(f.scaleSource);
+    const hint = $('fit-hint');
+    const n = Math.round(Math.abs(d));
+    if (!Number.isFinite(d)) hint.textContent = '';
+    else if (n <= 3) { hint.textContent = 'This frame is about as wide as your face.'; hint.className = 'fit-hint'; }
+    else if (d < 0) { hint.textContent = `This frame is about ${n} mm narrower than your face.`; hint.className = 'fit-hint narrow'; }
+    else { hint.textContent = `This frame is about ${n} mm wider than your face.`; hint.className = 'fit-hint wide'; }
+  });
+
+  // ---- session state ---------------------------------------------------------------------------------
+  viewer.addEventListener('tryon-tracking-change', (e) => {
+    const t = $('st-tracking');
+    const words = { idle: 'idle', searching: 'looking for your face…', tracking: 'tracking your face', lost: 'face lost, look at the camera' };
+    t.dataset.state = e.detail.state;
+    t.textContent = words[e.detail.state] ?? e.detail.state;
+    if (e.detail.state !== 'tracking') clearFit();
+  });
+  function showIntrinsics(source) {
+    $('st-intrinsics').textContent = INTRINSICS_NAMES[source] ?? source;
+    $('st-intrinsics-note').hidden = source === 'calibrated';
+  }
+  viewer.addEventListener('tryon-calibration-change', (e) => showIntrinsics(e.detail.intrinsicsSource));
+  viewer.addEventListener('tryon-ready', (e) => {
+    showIntrinsics(e.detail.intrinsicsSource);
+    $('st-source').textContent = e.detail.source === 'camera' ? `camera (${e.detail.width}×${e.detail.height})` : `sample photo (${e.detail.width}×${e.detail.height})`;
+    $('error-box').hidden = true;
+  });
+
+  // ---- errors and the no-camera fallback ---------------------------------------------------------------
+  viewer.addEventListener('tryon-error', (e) => {
+    const { code, message } = e.detail;
+    if (code === 'camera-denied' || code === 'camera-unavailable') {
+      $('fallback-title').textContent = code === 'camera-denied' ? 'Camera access was blocked' : 'No camera found';
+      $('fallback-text').textContent = code === 'camera-denied'
+        ? 'You can allow the camera in your browser\'s site settings, or try the frame on a sample photo below.'
+        : 'We could not open a camera on this device. Try the frame on a sample photo below instead.';
+      $('st-source').textContent = code === 'camera-denied' ? 'camera blocked' : 'no camera';
+      $('samples').classList.add('highlight');
+      setCameraButtons(false);
+      return;
+    }
+    const box = $('error-box');
+    box.hidden = false;
+    box.textContent = message;
+  });
+
+  // ---- starting: camera or photo -------------------------------------------------------------------
+  function mountOnce() {
+    mounted ??= viewer.mount(p).catch((err) => {
+      mounted = null;
+      throw err;
+    });
+    return mounted;
+  }
+  function setCameraButtons(cameraOn) {
+    $('use-camera').hidden = cameraOn;
+    $('stop-camera').hidden = !cameraOn;
+  }
+  async function startCamera() {
+    $('prompt').hidden = true;
+    $('samples').classList.remove('highlight');
+    markSample(null);
+    viewer.setAttribute('fit', 'cover');
+    $('st-source').textContent = 'starting camera…';
+    setCameraButtons(true);
+    if (viewer.src) viewer.src = null;
+    if (!mounted) await mountOnce().catch(() => undefined); // mount() opens the camera when no src is set
+    else await viewer.start();
+  }
+  async function startPhoto(photo) {
+    $('prompt').hidden = true;
+    $('samples').classList.remove('highlight');
+    markSample(photo.url);
+    // Photos come in any shape: show the whole photo rather than cropping it to the viewer.
+    viewer.setAttribute('fit', 'contain');
+    viewer.src = photo.url;
+    setCameraButtons(false);
+    $('st-source').textContent = 'loading photo…';
+    await mountOnce().catch(() => undefined);
+  }
+
+  $('start-camera').addEventListener('click', startCamera);
+  $('use-camera').addEventListener('click', startCamera);
+  $('retry-camera').addEventListener('click', startCamera);
+  $('start-photo').addEventListener('click', () => startPhoto(samplePhotos[0]));
+  $('fallback-photo').addEventListener('click', () => startPhoto(samplePhotos[0]));
+  $('stop-camera').addEventListener('click', () => {
+    viewer.stop();
+    setCameraButtons(false);
+    $('st-source').textContent = 'camera stopped';
+    $('prompt').hidden = false;
+  });
+
+  // ---- the sample strip ------------------------------------------------------------------------------
+  const list = $('sample-list');
+  for (const photo of samplePhotos) {
+    const li = document.createElement('li');
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.dataset.url = photo.url;
+    b.setAttribute('aria-pressed', 'false');
+    b.setAttribute('aria-label', `Try on a sample photo: ${photo.label} (${photo.licence})`);
+    b.title = `${photo.label} · ${photo.licence}`;
+    const img = Object.assign(document.createElement('img'), { src: photo.url, alt: '', loading: 'lazy', decoding: 'async' });
+    b.append(img);
+    b.addEventListener('click', () => startPhoto(photo));
+    li.append(b);
+    list.append(li);
+  }
+  // The shopper's own photo: read locally through an object URL, never uploaded.
+  const li = document.createElement('li');
+  li.innerHTML = '<label class="upload">Your own photo<input type="file" accept="image/*" class="visually-hidden"></label>';
+  const input = li.querySelector('input');
+  input.addEventListener('change', () => {
+    const file = input.files?.[0];
+    if (file) startPhoto({ url: URL.createObjectURL(file) });
+  });
+  list.append(li);
+
+  function markSample(url) {
+    for (const b of list.querySelectorAll('button')) b.setAttribute('aria-pressed', String(b.dataset.url === url));
+  }
+}

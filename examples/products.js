@@ -1,0 +1,111 @@
+// The demo shop's catalogue. Each entry is a product spec exactly as <tryon-viewer>.mount() takes it
+// (src/items/glasses/spec.ts: sizes are the measurements printed on a temple, in millimetres), plus a few
+// shop-only fields (price, description, colourName, credit) that the SDK ignores.
+
+/** @type {Array<Record<string, any>>} */
+export const products = [
+  {
+    type: 'glasses',
+    id: 'metro-rectangle',
+    name: 'Metro',
+    units: 'mm',
+    price: 129,
+    colourName: 'Matte black',
+    description:
+      'An everyday rectangle frame in lightweight acetate. Straight brow line, slim rims and clear lenses ready for your prescription.',
+    frame: { shape: 'rectangle', color: '#1c1c1e', lensColor: '#9fb3c2', lensOpacity: 0.12, rimWidth: 2.8, thickness: 3.6 },
+    sizes: [
+      { id: 's', label: 'S', lensWidth: 50, bridgeWidth: 18, templeLength: 140, frameWidth: 130, lensHeight: 38 },
+      { id: 'm', label: 'M', lensWidth: 52, bridgeWidth: 18, templeLength: 145, frameWidth: 135, lensHeight: 40 },
+      { id: 'l', label: 'L', lensWidth: 54, bridgeWidth: 19, templeLength: 145, frameWidth: 141, lensHeight: 41 },
+    ],
+    defaultSize: 'm',
+  },
+  {
+    type: 'glasses',
+    id: 'orbit-round',
+    name: 'Orbit',
+    units: 'mm',
+    price: 139,
+    colourName: 'Tortoise brown',
+    description:
+      'A classic round frame with a keyhole-style wide bridge. Sits a little higher on the nose and suits narrower faces.',
+    frame: { shape: 'round', color: '#6b3a1f', lensColor: '#b9c6cf', lensOpacity: 0.1, rimWidth: 2.4, thickness: 3.2 },
+    sizes: [
+      { id: '47', label: '47', lensWidth: 47, bridgeWidth: 21, templeLength: 140, frameWidth: 128, lensHeight: 44 },
+      { id: '49', label: '49', lensWidth: 49, bridgeWidth: 21, templeLength: 145, frameWidth: 132, lensHeight: 46 },
+    ],
+    defaultSize: '47',
+  },
+  {
+    type: 'glasses',
+    id: 'pilot-aviator',
+    name: 'Pilot',
+    units: 'mm',
+    price: 159,
+    colourName: 'Gold with green lenses',
+    description:
+      'A teardrop aviator with a thin metal-look rim and tinted green lenses. Two sizes: the 55 for most faces, the 58 for wider ones.',
+    frame: { shape: 'aviator', color: '#b8902f', lensColor: '#2f4a35', lensOpacity: 0.72, rimWidth: 1.6, thickness: 2.4 },
+    sizes: [
+      { id: '55', label: '55', lensWidth: 55, bridgeWidth: 14, templeLength: 135, frameWidth: 134, lensHeight: 48 },
+      { id: '58', label: '58', lensWidth: 58, bridgeWidth: 14, templeLength: 140, frameWidth: 140, lensHeight: 50 },
+    ],
+    defaultSize: '55',
+  },
+  {
+    type: 'glasses',
+    id: 'khronos-sunglasses',
+    name: 'Horizon 3D',
+    units: 'mm',
+    price: 189,
+    colourName: 'Black with smoke lenses',
+    description:
+      'Our aviator sunglasses as a detailed 3D model (glTF): real frame geometry and lenses, scaled to the size you pick.',
+    frame: { shape: 'aviator', color: '#222222', lensColor: '#3a3a3a', lensOpacity: 0.8 },
+    // The Khronos sample model is in metres and 15.0 cm wide; each size scales it to its own frame width.
+    model: { url: '/assets/media/products/khronos_SunglassesKhronos.glb', units: 'm', referenceWidth: 0.15 },
+    sizes: [
+      { id: '56', label: '56', lensWidth: 56, bridgeWidth: 15, templeLength: 140, frameWidth: 138, lensHeight: 48 },
+      { id: '60', label: '60', lensWidth: 60, bridgeWidth: 15, templeLength: 145, frameWidth: 146, lensHeight: 51 },
+    ],
+    defaultSize: '56',
+    credit: {
+      text: '3D model "Sunglasses Khronos" © 2024 Darmstadt Graphics Group GmbH, model by Eric Chadwick',
+      licence: 'CC BY 4.0',
+      licenceUrl: 'https://creativecommons.org/licenses/by/4.0/',
+      source: 'https://github.com/KhronosGroup/glTF-Sample-Assets/tree/main/Models/SunglassesKhronos',
+    },
+  },
+];
+
+/** Accessory types the SDK will support; only glasses can be tried on today. */
+export const categories = [
+  { id: 'glasses', name: 'Glasses', available: true, blurb: 'Optical frames and sunglasses, shown at their real width on your face.' },
+  { id: 'hats', name: 'Hats', available: false, blurb: 'Caps and hats sized to your head circumference.' },
+  { id: 'earrings', name: 'Earrings', available: false, blurb: 'Studs and drops at their true length, with natural swing.' },
+  { id: 'rings', name: 'Rings', available: false, blurb: 'Rings on your own hand, with your ring size measured.' },
+  { id: 'watches', name: 'Watches', available: false, blurb: 'Watch faces at their real case diameter on your wrist.' },
+];
+
+/** Sample photos bundled with the demo (licences in the footer; see assets/media/MANIFEST). */
+export const samplePhotos = [
+  { file: 'face_glasses_beard_hat_pexels.jpeg', label: 'Man with beard and hat', licence: 'Pexels licence' },
+  { file: 'face_frontal_earrings_facepaint_cc0.png', label: 'Woman with drop earrings', licence: 'CC0' },
+  { file: 'business-person.png', label: 'Woman in business attire', licence: 'Apache-2.0' },
+  { file: 'face_threequarter_backlit_cc0.png', label: 'Woman turned three-quarters, backlit', licence: 'CC0' },
+  { file: 'face_dim_darkbg_videoframe.jpg', label: 'Dim room, dark background', licence: 'Apache-2.0' },
+].map((p) => ({ ...p, url: `/assets/media/faces/${p.file}` }));
+
+export function findProduct(id) {
+  return products.find((p) => p.id === id) ?? null;
+}
+
+export function formatPrice(value) {
+  return new Intl.NumberFormat('en-GB', { style: 'currency', currency: 'EUR' }).format(value);
+}
+
+/** "52-18-140", the way opticians print a size. */
+export function sizeCode(s) {
+  return `${s.lensWidth}-${s.bridgeWidth}-${s.templeLength}`;
+}

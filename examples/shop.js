@@ -1,0 +1,66 @@
+// The shop front: product cards per accessory type, from products.js.
+import { categories, formatPrice, products, sizeCode } from './products.js';
+import { frameSvg } from './frame-art.js';
+
+const el = (tag, props = {}, ...children) => {
+  const node = Object.assign(document.createElement(tag), props);
+  node.append(...children.filter((c) => c !== null && c !== undefined));
+  return node;
+};
+
+function productCard(p) {
+  const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
+  const art = el('div', { className: 'art' }, frameSvg(p, def, { title: `${p.name} frame, front view` }));
+  const href = `./product.html?id=${encodeURIComponent(p.id)}`;
+  const sizes = el('ul', { className: 'sizes', ariaLabel: 'Sizes' },
+    ...p.sizes.map((s) => el('li', { title: `Frame width ${s.frameWidth} mm` }, `${s.label} · ${sizeCode(s)}`)));
+  const body = el('div', { className: 'body' },
+    el('div', { className: 'title' }, el('h3', { id: `t-${p.id}` }, p.name), el('span', { className: 'price' }, formatPrice(p.price))),
+    el('p', { className: 'meta' }, `${p.frame?.shape ?? 'rectangle'} · ${p.colourName}`),
+    el('p', { className: 'meta' }, `Frame width ${p.sizes.map((s) => s.frameWidth).join(' / ')} mm`),
+    sizes,
+    el('div', { className: 'actions' },
+      el('a', { className: 'button', href, ariaLabel: `Try on ${p.name}` }, 'Try on')),
+  );
+  const card = el('li', { className: 'card' }, art, body);
+  card.setAttribute('aria-labelledby', `t-${p.id}`);
+  if (p.model) card.append(el('span', { className: 'badge' }, '3D model'));
+  return card;
+}
+
+// Simple line icons (no emoji font needed).
+const ICONS = {
+  hats: '<path d="M10 38h36M16 38c0-14 4-22 12-22s12 8 12 22"/><path d="M17 30h22"/>',
+  earrings: '<circle cx="28" cy="12" r="3"/><path d="M28 15v6"/><path d="M28 21l-7 14a7 7 0 0 0 14 0z"/>',
+  rings: '<circle cx="28" cy="32" r="13"/><path d="M22 14l6-6 6 6-6 5z"/>',
+  watches: '<rect x="18" y="18" width="20" height="20" rx="5"/><path d="M22 18l2-10h8l2 10M22 38l2 10h8l2-10M28 23v6l4 2"/>',
+};
+function icon(id) {
+  const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+  svg.setAttribute('viewBox', '0 0 56 56');
+  svg.setAttribute('aria-hidden', 'true');
+  svg.innerHTML = `<g fill="none" stroke="currentColor" stroke-width="2.5" stroke-linecap="round" stroke-linejoin="round">${ICONS[id] ?? ''}</g>`;
+  return svg;
+}
+
+function soonCard(c) {
+  const card = el('li', { className: 'card soon' },
+    el('div', { className: 'art', ariaHidden: 'true' }, icon(c.id)),
+    el('div', { className: 'body' },
+      el('div', { className: 'title' }, el('h3', {}, c.name)),
+      el('p', { className: 'meta' }, c.blurb),
+      el('div', { className: 'actions' }, el('button', { className: 'button small', type: 'button', disabled: true }, 'Try-on coming soon'))),
+    el('span', { className: 'badge' }, 'Coming soon'));
+  return card;
+}
+
+document.getElementById('glasses-grid').append(...products.filter((p) => p.type === 'glasses').map(productCard));
+document.getElementById('soon-grid').append(...categories.filter((c) => !c.available).map(soonCard));
+
+// The hero: one frame in its three sizes, drawn on a common scale.
+const metro = products.find((p) => p.id === 'metro-rectangle');
+const ruler = document.getElementById('size-ruler');
+for (const s of metro.sizes) {
+  const row = el('div', { className: 'row' }, el('span', {}, `${s.label} ${s.frameWidth}`), frameSvg(metro, s, { scaleTo: 150 }));
+  ruler.append(row);
+}
