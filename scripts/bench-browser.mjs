@@ -34,8 +34,12 @@ export function startServer() {
   });
 }
 
-/** Headless Chromium and a page on the bench page of the local server. */
-export async function openBenchPage() {
+/**
+ * Headless Chromium and a page on the bench page of the local server. `isolated` adds COOP/COEP headers to
+ * every response (through Playwright's router), so the page is cross-origin isolated and performance.now()
+ * has 5 us resolution instead of 100 us.
+ */
+export async function openBenchPage({ isolated = false } = {}) {
   for (const need of [CHROMIUM, FAKE_CAMERA]) {
     if (!existsSync(need)) throw new Error(`${need} is missing (Chromium: apt-get install -y chromium; media: npm run assets)`);
   }
@@ -57,6 +61,15 @@ export async function openBenchPage() {
       if (!quiet.test(msg.text())) console.error(`[page] ${msg.text()}`);
     }
   });
+  if (isolated) {
+    await page.route(`${server.origin}/**`, async (route) => {
+      const response = await route.fetch();
+      await route.fulfill({
+        response,
+        headers: { ...response.headers(), 'cross-origin-opener-policy': 'same-origin', 'cross-origin-embedder-policy': 'require-corp' },
+      });
+    });
+  }
   page.on('pageerror', (e) => console.error(`[page error] ${e.message}`));
   await page.goto(`${server.origin}/scripts/bench-page.html`);
   return {
