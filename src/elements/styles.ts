@@ -12,7 +12,8 @@ export const VIEWER_STYLES = `
 }
 :host([hidden]) { display: none; }
 .layer { position: absolute; inset: 0; }
-:host([mirrored]) .layer { transform: scaleX(-1); }
+/* Only the media is flipped: the stage mirrors the 3D scene itself (render/camera-from-intrinsics.ts). */
+:host([mirrored]) video, :host([mirrored]) img.source { transform: scaleX(-1); }
 video, img.source, canvas { position: absolute; inset: 0; width: 100%; height: 100%; object-fit: var(--tryon-object-fit, cover); }
 video, img.source { display: none; }
 :host([source="camera"]) video, :host([source="video"]) video { display: block; }

@@ -80,7 +80,7 @@ const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
  * @slot starting - Shown while the camera starts.
  * @slot permission - Shown when the camera is denied or unavailable. Default: a photo-mode file picker.
  * @slot error - Shown on a fatal error (no WebGL).
- * @csspart layer - The mirrored layer holding video, image and canvas.
+ * @csspart layer - The layer holding video, image and canvas (the media is flipped in a mirrored view).
  * @csspart video - The camera or clip.
  * @csspart image - The photo in photo mode.
  * @csspart canvas - The WebGL canvas.
@@ -245,6 +245,7 @@ export class TryOnViewer extends ElementBase {
             this.emit('tryon-tracking-change', reason ? { state, reason } : { state });
           },
           onFit: (detail) => {
+            if (!this.readyEmitted) this.emitReady();
             this.lastFit = detail;
             this.emit('tryon-fit', detail);
           },
