@@ -50,6 +50,8 @@ export interface BundleOptions {
   maxIterations: number;
   /** Std of the rotation prior, degrees; 0 or undefined = no rotation prior. */
   rotationPriorDeg?: number;
+  /** Gaussian prior on the principal point when it is estimated (mean and std per axis, px); none = free. */
+  principalPointPrior?: { cx: number; cy: number; stdX: number; stdY: number };
 }
 
 export interface BundleResult {
@@ -273,6 +275,20 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
       normal.bg[g]! -= d * ps;
     }
   }
+  // Principal-point prior.
+  const pp = o.principalPointPrior;
+  if (pp && o.estimatePrincipalPoint) {
+    const ic = lay.names.indexOf('cx');
+    const dx = s.cx - pp.cx, dy = s.cy - pp.cy;
+    const px = 1 / (pp.stdX * pp.stdX), py = 1 / (pp.stdY * pp.stdY);
+    cost += 0.5 * (dx * dx * px + dy * dy * py);
+    if (normal) {
+      normal.U[ic * ng + ic]! += px;
+      normal.U[(ic + 1) * ng + ic + 1]! += py;
+      normal.bg[ic]! -= dx * px;
+      normal.bg[ic + 1]! -= dy * py;
+    }
+  }
   if (normal) {
     normal.cost = cost;
     normal.sumWE2 = sumWE2;
@@ -462,4 +478,70 @@ export function reprojection(s: BundleState, data: BundleData): { viewRms: numbe
     viewRms.push(Math.sqrt(sum / N));
   }
   return { viewRms, rms: Math.sqrt(total / Math.max(1, s.poses.length * N)) };
+}
+
+/**
+ * Noise model from the residuals at a solution (variance components): the landmark noise s (px) and a scale
+ * k of the articulation profile that maximise the Gaussian likelihood of the 2D residuals, each point's
+ * covariance being s^2 I + k^2 a_i^2 Jp Jp^T. Residuals beyond `huber` stds are down-weighted (Huber) so a
+ * few mislabelled landmarks do not inflate it. Both variances are then scaled by points / degrees of freedom
+ * (the poses and intrinsics absorb part of the residual). Returns the noise and the scaled articulation.
+ */
+export function estimateNoiseModel(
+  s: BundleState,
+  data: BundleData,
+  o: BundleOptions,
+  freeIntrinsics: number,
+): { pixelNoise: number; articulationScale: number } {
+  const views = s.poses.length;
+  const rr: number[] = []; // per point: r0, r1, A00, A01, A11
+  for (let v = 0; v < views; v++) {
+    const { r, t } = s.poses[v]!;
+    const obs = data.image[v]!;
+    for (let i = 0; i < N; i++) {
+      const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
+      const X = r[0]! * sx + r[1]! * sy + r[2]! * sz + t[0];
+      const Y = r[3]! * sx + r[4]! * sy + r[5]! * sz + t[1];
+      const Z = r[6]! * sx + r[7]! * sy + r[8]! * sz + t[2];
+      if (!(Z > 1)) continue;
+      const iz = 1 / Z;
+      const a2 = o.articulationMm[i]! * o.articulationMm[i]!;
+      const j00 = s.fx * iz, j02 = -s.fx * X * iz * iz;
+      const j11 = s.fy * iz, j12 = -s.fy * Y * iz * iz;
+      rr.push(s.fx * X * iz + s.cx - obs[i * 2]!, s.fy * Y * iz + s.cy - obs[i * 2 + 1]!, a2 * (j00 * j00 + j02 * j02), a2 * j02 * j12, a2 * (j11 * j11 + j12 * j12));
+    }
+  }
+  const pts = rr.length / 5;
+  const k = o.huber;
+  const nll = (ls: number, lk: number): number => {
+    const s2 = Math.exp(2 * ls), k2 = Math.exp(2 * lk);
+    let sum = 0;
+    for (let p = 0; p < rr.length; p += 5) {
+      const r0 = rr[p]!, r1 = rr[p + 1]!;
+      const a = s2 + k2 * rr[p + 2]!, b = k2 * rr[p + 3]!, c = s2 + k2 * rr[p + 4]!;
+      const det = a * c - b * b;
+      const q = (c * r0 * r0 - 2 * b * r0 * r1 + a * r1 * r1) / det;
+      const e = Math.sqrt(q);
+      sum += (e <= k ? q : 2 * k * e - k * k) + Math.log(det);
+    }
+    return sum;
+  };
+  // Coordinate descent by golden-section search in log space.
+  const golden = (f: (x: number) => number, lo: number, hi: number): number => {
+    const g = 0.5 * (Math.sqrt(5) - 1);
+    let a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a);
+    let fc = f(c), fd = f(d);
+    for (let it = 0; it < 24; it++) {
+      if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c); }
+      else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d); }
+    }
+    return 0.5 * (a + b);
+  };
+  let ls = Math.log(o.pixelNoise), lk = 0;
+  for (let round = 0; round < 3; round++) {
+    ls = golden((x) => nll(x, lk), Math.log(0.3), Math.log(12));
+    lk = golden((x) => nll(ls, x), Math.log(0.05), Math.log(3));
+  }
+  const dofScale = Math.sqrt((2 * pts) / Math.max(1, 2 * pts - 6 * views - freeIntrinsics));
+  return { pixelNoise: Math.exp(ls) * dofScale, articulationScale: Math.exp(lk) * dofScale };
 }

@@ -7,7 +7,7 @@
  */
 import { TryOnError } from '../core/errors.js';
 import type { Vec2, Vec3 } from '../math/types.js';
-import { bundleAdjust, type BundleData, type BundleOptions, type BundleResult, type BundleState } from './bundle-adjust.js';
+import { bundleAdjust, estimateNoiseModel, type BundleData, type BundleOptions, type BundleResult, type BundleState } from './bundle-adjust.js';
 import {
   allFinite,
   DEFAULT_OPENNESS_THRESHOLD,
@@ -87,8 +87,10 @@ export interface SolveIntrinsicsOptions {
   estimatePrincipalPoint?: 'auto' | boolean;
   /** Principal point used when it is fixed. Default: the image centre. */
   principalPoint?: Vec2;
-  /** 'auto' keeps an estimated principal point only when its std is below this fraction of max(width, height). Default 0.01. */
+  /** Kept for compatibility; no longer used ('auto' now estimates the principal point with a prior, see `principalPointPriorStd`). */
   principalPointMaxStd?: number;
+  /** 'bundle', `estimatePrincipalPoint: 'auto'`: std of the principal-point prior around `principalPoint`, as a fraction of the width (cx) and height (cy). Default 0.015. */
+  principalPointPriorStd?: number;
   /** Fewest usable views. Default 6. */
   minViews?: number;
   /** Smallest RMS angle (deg) of the hand-plane normals about their mean. Default 8. */
@@ -97,7 +99,7 @@ export interface SolveIntrinsicsOptions {
   planarityThreshold?: number;
   /** Openness rejection threshold (mean finger straightness, 1 = straight). Default 0.85. */
   opennessThreshold?: number;
-  /** 'bundle': landmark noise, px. Default 2. */
+  /** 'bundle': landmark noise, px. Default: estimated from the residuals (with a scale of the articulation profile), starting at 2. */
   pixelNoise?: number;
   /** 'bundle': std of the shape prior around the tracker's mean world landmarks, mm. Default 8. */
   shapePriorMm?: number;
@@ -113,7 +115,8 @@ export interface SolveIntrinsicsOptions {
   rejectOutliers?: boolean;
   /**
    * 'bundle': std (deg) of a prior tying each view's hand rotation to the orientation of the tracker's world
-   * landmarks (MediaPipe reports them rotated like the camera). 0 disables it. Default 10.
+   * landmarks (MediaPipe reports them rotated like the camera). 0 disables it. Default 5 (a tracker's per-frame
+   * orientation error is several degrees).
    */
   rotationPriorDeg?: number;
   /** 'bundle': fx and fy estimated separately. Default false (fx = fy). */
@@ -318,7 +321,6 @@ function solveBundle(
   const { width, height } = imageSize;
   const c0 = options.principalPoint ?? { x: width / 2, y: height / 2 };
   const ppMode = options.estimatePrincipalPoint ?? 'auto';
-  const ppMaxStd = (options.principalPointMaxStd ?? 0.01) * Math.max(width, height);
   const base: BundleOptions = {
     pixelNoise: options.pixelNoise ?? 2,
     shapePriorMm: options.shapePriorMm ?? 8,
@@ -329,7 +331,7 @@ function solveBundle(
     estimatePrincipalPoint: false,
     estimateShape: true,
     maxIterations: 60,
-    rotationPriorDeg: options.rotationPriorDeg ?? 10,
+    rotationPriorDeg: options.rotationPriorDeg ?? 5,
   };
   if (base.articulationMm.length < HAND_LANDMARKS) throw new TryOnError('invalid-argument', 'articulationMm needs 21 values.');
   let idx = prep.used.slice();
@@ -378,6 +380,15 @@ function solveBundle(
   if (!best) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
   let sol = bundleAdjust(best.state, data, base);
 
+  // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed) and
+  // re-solve, so the data and the priors are weighted by the noise these views really have.
+  if (options.pixelNoise === undefined) {
+    const nm = estimateNoiseModel(sol.state, data, base, 1);
+    base.pixelNoise = nm.pixelNoise;
+    if (options.articulationMm === undefined) base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
+    sol = bundleAdjust(sol.state, data, base);
+  }
+
   // Outlier views: reprojection RMS far above the median.
   if (options.rejectOutliers ?? true) {
     const sorted = sol.viewRms.slice().sort((a, b) => a - b);
@@ -397,21 +408,21 @@ function solveBundle(
     }
   }
 
-  // Principal point.
+  // Principal point. 'auto': estimated with a Gaussian prior at `principalPoint` (real cameras put it within
+  // a few % of the centre); the prior keeps it from wandering on weak data, and fxStd then includes its
+  // uncertainty. Fixing it at the centre instead biases f by up to several % when it is 2 % off.
   let ppEstimated = false;
-  if (ppMode !== false) {
-    const withPP = bundleAdjust(sol.state, data, { ...base, estimatePrincipalPoint: true });
-    const names = withPP.intrinsicsNames;
-    const cov = withPP.intrinsicsCov;
-    const ic = names.indexOf('cx');
-    const n = names.length;
-    const sx = cov ? Math.sqrt(cov[ic * n + ic]!) : Infinity;
-    const sy = cov ? Math.sqrt(cov[(ic + 1) * n + ic + 1]!) : Infinity;
-    const inside = Math.abs(withPP.state.cx - width / 2) < 0.1 * width && Math.abs(withPP.state.cy - height / 2) < 0.1 * height;
-    if (ppMode === true || (Math.max(sx, sy) < ppMaxStd && inside)) {
-      sol = withPP;
-      ppEstimated = true;
-    }
+  if (ppMode === 'auto') {
+    const sd = options.principalPointPriorStd ?? 0.015;
+    sol = bundleAdjust(sol.state, data, {
+      ...base,
+      estimatePrincipalPoint: true,
+      principalPointPrior: { cx: c0.x, cy: c0.y, stdX: sd * width, stdY: sd * height },
+    });
+    ppEstimated = true;
+  } else if (ppMode === true) {
+    sol = bundleAdjust(sol.state, data, { ...base, estimatePrincipalPoint: true });
+    ppEstimated = true;
   }
 
   // Tilt check on the solved poses (the tracker's 3D orientation can be unreliable).

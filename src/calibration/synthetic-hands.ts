@@ -5,12 +5,14 @@
  * the pinky, y from the wrist towards the fingers, z out of the palm). The thumb sits 1-2 cm in front of the
  * palm plane, the fingers are slightly curled; each "user" gets their own size, proportions, splay and curl.
  * Every frame adds articulation jitter (a few degrees of flex, more at the tips). The hand waves across the
- * view at 30-60 cm with tilts of +/- 20-45 degrees about both image axes and some roll.
+ * view at 25-50 cm (stepping back when the hand would leave the frame) with tilts of +/- 20-45 degrees
+ * about both image axes and some roll.
  *
  * Observations: image landmarks = pinhole projection of the articulated hand plus 1-3 px Gaussian noise;
  * world landmarks = the articulated hand as MediaPipe reports it (metres, centred on the hand, rotated like
  * the camera) after a fixed per-user shape distortion (size, depth flattening, per-point offsets) and with
- * 3-6 mm per-frame noise.
+ * 3-6 mm per-frame noise, and the whole set rotated per frame by 3-5 degrees about a random axis (a
+ * tracker's orientation is not exact).
  */
 import type { Vec2, Vec3 } from '../math/types.js';
 import { gaussian, mat3Apply, mat3Mul, mulberry32, rodrigues, type Mat3 } from './linalg.js';
@@ -41,8 +43,13 @@ export interface SyntheticSetOptions {
   articulation?: number;
   /** Per-user bias of the world landmarks (size, depth flattening, per-point offsets); default true. */
   worldBias?: boolean;
-  /** Distance range in mm (default [300, 600]). */
+  /** Distance range in mm (default [250, 500]: a hand held at arm's length from a laptop or phone). */
   depthRangeMm?: [number, number];
+  /**
+   * Per-frame orientation error of the world landmarks, degrees: each frame's whole world-landmark set is
+   * rotated about its centre by this angle about a random axis. Default: uniform in [3, 5] per frame. 0 = none.
+   */
+  worldRotationNoiseDeg?: number;
 }
 
 export interface SyntheticSet {
@@ -161,7 +168,9 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
   const sigmaPx = options.pixelNoise ?? u(1, 3);
   const sigmaW = options.worldNoiseMm ?? u(3, 6);
   const art = options.articulation ?? 1;
-  const [zMin, zMax] = options.depthRangeMm ?? [300, 600];
+  const [zMin, zMax] = options.depthRangeMm ?? [250, 500];
+  // Separate stream for the world-landmark orientation noise, so the other draws match earlier versions.
+  const randRot = mulberry32(seed * 104729 + 3);
   const rollAmp = u(10, 30) * DEG;
 
   const model = randomHandModel(rand);
@@ -188,7 +197,7 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
     const psi = dirPhase + 2 * Math.PI * 0.382 * v + 0.3 * g();
     const roll = rollAmp * Math.sin(ph * 0.9);
     const r = mat3Mul(rodrigues([mag * Math.cos(psi), mag * Math.sin(psi), 0]), mat3Mul(rodrigues([0, 0, roll]), r0));
-    const z = u(zMin, zMax);
+    const z0 = u(zMin, zMax);
     const jit = new Map<number, number>();
     const sd = (joint: number) => (joint >= 100 ? 3 : joint % 10 === 9 ? 1.5 : [2, 3, 4][joint % 10]!) * DEG * art;
     const pts = handPoints(model, (joint) => {
@@ -199,7 +208,8 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
     let fu = 0.3 * Math.sin(ph) + 0.05 * g();
     let fv = 0.18 * Math.sin(2 * ph + 1) + 0.05 * g();
     let img: Vec2[] = [];
-    for (let attempt = 0; attempt < 12; attempt++) {
+    let z = z0;
+    for (let attempt = 0; attempt < 24; attempt++) {
       const ccam = mat3Apply(r, centre);
       const t = [((fu * width) / fx) * z - ccam[0], ((fv * height) / fx) * z - ccam[1], z - ccam[2]];
       img = [];
@@ -215,11 +225,19 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
         img.push({ x, y });
       }
       if (inside) break;
-      fu *= 0.7;
-      fv *= 0.7;
+      // The shopper keeps the hand inside the frame: first move it towards the centre, then step back.
+      if (attempt < 12) {
+        fu *= 0.7;
+        fv *= 0.7;
+      } else z *= 1.06;
     }
     const landmarks = img.map((p) => ({ x: p.x + sigmaPx * g(), y: p.y + sigmaPx * g() }));
     // World landmarks: biased, noisy, rotated like the camera, centred, in metres.
+    // Their orientation follows the camera but with a few degrees of per-frame error (random axis).
+    const rotDeg = options.worldRotationNoiseDeg ?? 3 + 2 * randRot();
+    const ax = [gaussian(randRot), gaussian(randRot), gaussian(randRot)];
+    const an = Math.hypot(ax[0]!, ax[1]!, ax[2]!) || 1;
+    const rw = mat3Mul(rodrigues(ax.map((a) => (a / an) * rotDeg * DEG)), r);
     const w: number[] = [];
     for (let i = 0; i < 21; i++) {
       const q = [
@@ -227,7 +245,7 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
         pts[i * 3 + 1]! * (bias ? biasScale : 1) + biasOffsets[i * 3 + 1]!,
         pts[i * 3 + 2]! * (bias ? biasScale * biasDepth : 1) + biasOffsets[i * 3 + 2]!,
       ];
-      const rc = mat3Apply(r, q);
+      const rc = mat3Apply(rw, q);
       w.push(rc[0] + sigmaW * g(), rc[1] + sigmaW * g(), rc[2] + sigmaW * g());
     }
     const c = [0, 0, 0];
