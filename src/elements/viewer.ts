@@ -22,6 +22,7 @@ import { cameraKey, createProfileStore, toIntrinsics, type CalibrationProfile, t
 import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../tracking/canonical-face.js';
 import type { LightNormalization } from '../tracking/protocol.js';
 import { ImageSource, VideoSource, isVideoUrl, openCamera } from './frame-sources.js';
+import { runCalibrationFlow, type CalibrateOptions, type CalibrationResult } from './calibration-flow.js';
 import { VIEWER_STYLES } from './styles.js';
 
 /** Relative error of a card-measured face scale (docs/scale.md). */
@@ -118,6 +119,9 @@ export class TryOnViewer extends ElementBase {
   private sourceToken = 0;
   private readyEmitted = false;
   private wantsCamera = false;
+  private externalStream: MediaStream | null = null;
+  private calibrating = false;
+  private readonly frameListeners = new Set<(frame: FrameState) => void>();
   private readonly root: ShadowRoot;
 
   constructor() {
@@ -141,6 +145,16 @@ export class TryOnViewer extends ElementBase {
   /** An image or video URL to try on instead of the camera (photo mode). */
   get src(): string | null { return this.getAttribute('src'); }
   set src(v: string | null) { v === null ? this.removeAttribute('src') : this.setAttribute('src', v); }
+
+  /**
+   * A live MediaStream to use instead of opening the camera (for example one your page opened with a chosen
+   * deviceId, or a canvas stream). Takes precedence over the camera; `src` still wins over it.
+   */
+  get srcObject(): MediaStream | null { return this.externalStream; }
+  set srcObject(stream: MediaStream | null) {
+    this.externalStream = stream;
+    if (this.isConnected) void this.startSource();
+  }
 
   /** Folder with models, wasm and opencv (docs/self-hosting.md). Default: the official hosts. */
   get assetBase(): string | null { return this.getAttribute('asset-base'); }
@@ -252,8 +266,9 @@ export class TryOnViewer extends ElementBase {
           onError: (error) => this.emitError(error),
           intrinsicsFor: (w, h) => this.resolveIntrinsics(w, h),
           scale: () => this.resolveScale(),
-          onFrame: () => {
+          onFrame: (frame) => {
             if (!this.readyEmitted) this.emitReady();
+            for (const listener of this.frameListeners) listener(frame);
           },
         },
       );
@@ -261,8 +276,7 @@ export class TryOnViewer extends ElementBase {
     }
     this.resizeObserver?.observe(this);
     this.session?.start();
-    if (this.src) void this.startSource();
-    else if (this.wantsCamera) void this.startSource();
+    if (this.src || this.externalStream || this.wantsCamera) void this.startSource();
   }
 
   disconnectedCallback(): void {
@@ -350,6 +364,79 @@ export class TryOnViewer extends ElementBase {
     this.setStatus('idle');
   }
 
+  /**
+   * Measures the camera's intrinsics while the shopper waves an open hand (an overlay guides them). Resolves
+   * with the solution once fx's standard deviation is below 1 % (`targetRelativeStd`), stores it for this
+   * camera and emits `tryon-calibration-change`. Rejects with `calibration-timeout` (and why),
+   * `calibration-degenerate`, `aborted` (cancelled) or `invalid-argument` (a still photo cannot calibrate).
+   */
+  async calibrate(options: CalibrateOptions = {}): Promise<CalibrationResult> {
+    const session = this.requireSession();
+    if (this.calibrating) throw new TryOnError('invalid-argument', 'A calibration is already running.');
+    if (this.src && !isVideoUrl(this.src)) {
+      const e = new TryOnError('invalid-argument', 'Calibration needs the live camera or a video: remove the src attribute (photo mode) first.');
+      this.emitError(e);
+      throw e;
+    }
+    this.calibrating = true;
+    this.toggleAttribute('calibrating', true);
+    try {
+      if (!this.currentSource) {
+        this.wantsCamera = !this.src;
+        await this.startSource();
+        if (!this.currentSource) throw new TryOnError('camera-unavailable', 'Calibration needs a camera, and none could be started.');
+      }
+      session.requestTrackers('hand', true);
+      await session.ensureTrackers(['hand']);
+      const result = await runCalibrationFlow(
+        {
+          container: this.root.querySelector<HTMLElement>('.calibration')!,
+          onFrame: (listener) => {
+            this.frameListeners.add(listener);
+            return () => this.frameListeners.delete(listener);
+          },
+          layout: () => {
+            const rect = this.getBoundingClientRect();
+            return { width: rect.width, height: rect.height, fit: this.fit, mirror: this.mirrored() };
+          },
+        },
+        options,
+      );
+      await this.applyCalibration(result, options.store !== false);
+      return result;
+    } catch (error) {
+      const e = toTryOnError(error, 'calibration-degenerate', 'Calibration failed');
+      this.emitError(e);
+      throw e;
+    } finally {
+      this.calibrating = false;
+      this.toggleAttribute('calibrating', false);
+      session.requestTrackers('hand', false);
+    }
+  }
+
+  private async applyCalibration(result: CalibrationResult, store: boolean): Promise<void> {
+    const profile: CalibrationProfile = {
+      ...(this.profile ?? {}),
+      intrinsics: {
+        fx: result.fx, fy: result.fy, cx: result.cx, cy: result.cy, width: result.width, height: result.height,
+        distortion: result.distortion, rms: result.rms, fxStd: result.fxStd, method: result.method, calibratedAt: result.calibratedAt,
+      },
+    };
+    if (store && this.profileKey) {
+      try {
+        await this.profileStore().put(this.profileKey, profile);
+      } catch (error) {
+        // Keep using the new calibration for this session even if it could not be stored.
+        this.emitError(toTryOnError(error, 'storage-failed', 'The calibration could not be stored on this device; it applies until the page closes'));
+      }
+    }
+    this.profile = profile;
+    this.relayout();
+    this.currentSource?.refresh();
+    this.emitCalibrationChange();
+  }
+
   /** Forgets the stored calibration of the current camera (the prior is used again). */
   async clearCalibration(): Promise<void> {
     if (this.profileKey) await this.profileStore().delete(this.profileKey);
@@ -399,17 +486,19 @@ export class TryOnViewer extends ElementBase {
         this.profileKey = null;
         this.currentSource = new VideoSource('video', video);
       } else {
-        if (!this.wantsCamera) {
+        if (!this.wantsCamera && !this.externalStream) {
           this.setStatus('idle');
           return;
         }
         this.setAttribute('source', 'camera');
-        const stream = await openCamera({ facing: this.facing });
+        const external = this.externalStream;
+        const stream = external ?? (await openCamera({ facing: this.facing }));
         if (token !== this.sourceToken) {
-          stream.getTracks().forEach((t) => t.stop());
+          if (!external) stream.getTracks().forEach((t) => t.stop());
           return;
         }
-        this.stream = stream;
+        // A stream the page handed in belongs to the page: the viewer never stops its tracks.
+        this.stream = external ? null : stream;
         video.removeAttribute('src');
         video.srcObject = stream;
         await video.play().catch(() => undefined);

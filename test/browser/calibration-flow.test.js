@@ -1,0 +1,122 @@
+// viewer.calibrate() end to end in a real browser: rendered frames of the rigged hand (posed at tilted
+// views through a known K) stream into the viewer as a live MediaStream (canvas.captureStream), the real
+// HandLandmarker runs in the viewer's worker, the capture logic accepts and rejects frames, the overlay
+// guides, the solver runs, and the result is stored and put in force. The solver's accuracy on tracker
+// output is the subject of calibration-e2e.test.js; here the flow itself is under test.
+import '/dist/define.js';
+import { assert, assertEqual } from './helpers/assert.js';
+import { mulberry32, openHandArticulation, tiltedPoses } from './helpers/hand-poses.js';
+import { cameraFromK, createRoomScene, loadRiggedHand } from './helpers/hand-render.js';
+import * as THREE from 'three';
+
+const K = { width: 640, height: 480, fx: 600, fy: 600, cx: 320, cy: 240 };
+const GLASSES = {
+  type: 'glasses', id: 'g', units: 'mm',
+  sizes: [{ id: 'M', lensWidth: 52, bridgeWidth: 18, templeLength: 145, frameWidth: 135, lensHeight: 40 }],
+};
+
+/** A canvas stream that shows pose after pose of the rigged hand, each held for `holdMs`. */
+async function handStream({ poses = 24, holdMs = 450, seed = 5 } = {}) {
+  const hand = await loadRiggedHand();
+  const canvas = document.createElement('canvas');
+  canvas.width = K.width;
+  canvas.height = K.height;
+  const renderer = new THREE.WebGLRenderer({ canvas, preserveDrawingBuffer: true });
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+  const camera = cameraFromK(K);
+  const scene = createRoomScene(K, { seed: 3 });
+  scene.add(hand.object);
+  const list = tiltedPoses({ n: poses, seed, K, extent: hand.canonicalExtent, depthRange: [0.25, 0.45], marginPx: 16 });
+  const rand = mulberry32(seed * 31);
+  let i = 0;
+  let stopped = false;
+  const show = () => {
+    if (stopped) return;
+    hand.setArticulation(openHandArticulation(rand));
+    hand.setPose(list[i % list.length]);
+    renderer.render(scene, camera);
+    i++;
+    setTimeout(show, holdMs);
+  };
+  show();
+  const stream = canvas.captureStream(30);
+  return { stream, stop: () => { stopped = true; stream.getTracks().forEach((t) => t.stop()); renderer.dispose(); } };
+}
+
+function makeViewer() {
+  const viewer = document.createElement('tryon-viewer');
+  viewer.setAttribute('asset-base', '/assets/');
+  viewer.setAttribute('storage', 'memory');
+  viewer.setAttribute('mirror', 'false');
+  viewer.style.width = '640px';
+  viewer.style.height = '480px';
+  document.body.append(viewer);
+  return viewer;
+}
+
+describe('viewer.calibrate()', function () {
+  this.timeout(240000);
+
+  it('refuses a still photo with invalid-argument', async () => {
+    const viewer = makeViewer();
+    viewer.src = '/assets/media/faces/face_frontal_earrings_facepaint_cc0.png';
+    try {
+      let error;
+      try { await viewer.calibrate(); } catch (e) { error = e; }
+      assertEqual(error?.code, 'invalid-argument');
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('guides, accepts tilted views, can be cancelled, and puts a converged result in force', async () => {
+    const source = await handStream();
+    const viewer = makeViewer();
+    viewer.srcObject = source.stream;
+    try {
+      await viewer.mount(GLASSES);
+      // 1. Cancel: the overlay is shown while running and removed afterwards; the promise rejects 'aborted'.
+      const abort = new AbortController();
+      const progress = [];
+      const running = viewer.calibrate({ signal: abort.signal, onProgress: (p) => progress.push(p) });
+      await new Promise((r) => setTimeout(r, 4000));
+      assert(viewer.hasAttribute('calibrating'), 'calibrating is reflected');
+      assert(viewer.shadowRoot.querySelector('[part="calibration-panel"]'), 'the overlay guides the shopper');
+      abort.abort();
+      let cancelled;
+      try { await running; } catch (e) { cancelled = e; }
+      assertEqual(cancelled?.code, 'aborted');
+      assert(!viewer.hasAttribute('calibrating'), 'calibrating cleared');
+      assert(!viewer.shadowRoot.querySelector('[part="calibration-panel"]'), 'overlay removed');
+      assert(progress.length > 3, `progress reported (${progress.length} frames)`);
+
+      // 2. Run to convergence with a target the rendered data reaches in time.
+      const changes = [];
+      viewer.addEventListener('tryon-calibration-change', (e) => changes.push(e.detail));
+      const seen = [];
+      const result = await viewer.calibrate({ targetRelativeStd: 0.06, timeoutMs: 150000, onProgress: (p) => seen.push(p) });
+      const reasons = {};
+      for (const p of seen) if (!p.lastVerdict.accepted) reasons[p.lastVerdict.reason] = (reasons[p.lastVerdict.reason] ?? 0) + 1;
+      const last = seen[seen.length - 1];
+      console.log(
+        `calibrate(): ${last.acceptedViews} views accepted of ${seen.length} frames; rejected ${JSON.stringify(reasons)}; ` +
+        `coverage ${JSON.stringify(last.coverage)}; fx ${result.fx.toFixed(1)} (true ${K.fx}, error ${((result.fx / K.fx - 1) * 100).toFixed(1)} %) ` +
+        `± ${(result.relativeStd * 100).toFixed(1)} %, used ${result.usedViews}`,
+      );
+      assertEqual(result.width, 640);
+      assert(result.relativeStd < 0.06, 'converged to the requested uncertainty');
+      assert(Object.values(last.coverage).filter((n) => n > 0).length >= 3, 'tilts in at least three directions');
+      assert(Math.abs(result.fx / K.fx - 1) < 0.2, `fx plausible: ${result.fx}`);
+      assertEqual(viewer.intrinsicsSource, 'calibrated');
+      assertEqual(viewer.calibration.intrinsics.fx, result.fx);
+      const change = changes[changes.length - 1];
+      assertEqual(change.intrinsicsSource, 'calibrated');
+      assertEqual(change.fx, result.fx);
+      await viewer.clearCalibration();
+      assertEqual(viewer.intrinsicsSource, 'prior');
+    } finally {
+      viewer.remove();
+      source.stop();
+    }
+  });
+});
