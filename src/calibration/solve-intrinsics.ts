@@ -378,7 +378,8 @@ function solveBundle(
     if (Number.isFinite(r.cost) && (!best || r.cost < best.cost)) best = r;
   }
   if (!best) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
-  let sol = bundleAdjust(best.state, data, base);
+  // Re-solves below start from a converged state: capped to keep the worst case fast.
+  let sol = bundleAdjust(best.state, data, { ...base, maxIterations: 40 });
 
   // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed) and
   // re-solve, so the data and the priors are weighted by the noise these views really have.
@@ -386,7 +387,7 @@ function solveBundle(
     const nm = estimateNoiseModel(sol.state, data, base, 1);
     base.pixelNoise = nm.pixelNoise;
     if (options.articulationMm === undefined) base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
-    sol = bundleAdjust(sol.state, data, base);
+    sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25 });
   }
 
   // Outlier views: reprojection RMS far above the median.
@@ -404,7 +405,7 @@ function solveBundle(
       rots = rots.filter((_, j) => keep[j]);
       data = { image: imgs, shapePrior: shape, rotationPrior: rots };
       const st = { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) };
-      sol = bundleAdjust(st, data, base);
+      sol = bundleAdjust(st, data, { ...base, maxIterations: 25 });
     }
   }
 
@@ -416,6 +417,7 @@ function solveBundle(
     const sd = options.principalPointPriorStd ?? 0.015;
     sol = bundleAdjust(sol.state, data, {
       ...base,
+      maxIterations: 25,
       estimatePrincipalPoint: true,
       principalPointPrior: { cx: c0.x, cy: c0.y, stdX: sd * width, stdY: sd * height },
     });
