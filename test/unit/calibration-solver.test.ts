@@ -116,3 +116,27 @@ describe('solveIntrinsics (planar, opencv.js in Node)', () => {
     expect(r.cx).toBeCloseTo(set.imageSize.width / 2 - 0.5, 0);
   });
 });
+
+describe('syntheticCalibrationSet (world landmarks)', () => {
+  it('gives each frame a 3-5 degree orientation error and leaves the other draws unchanged', async () => {
+    const { kabsch, rotationToRodrigues } = await import('../../src/calibration/linalg.js');
+    const a = syntheticCalibrationSet({ seed: 9 });
+    const b = syntheticCalibrationSet({ seed: 9, worldRotationNoiseDeg: 0 });
+    expect(a.views[3]!.landmarks).toEqual(b.views[3]!.landmarks);
+    const flat = (w: readonly { x: number; y: number; z: number }[]) => Float64Array.from(w.flatMap((p) => [p.x, p.y, p.z]));
+    for (let v = 0; v < a.views.length; v++) {
+      const { r } = kabsch(flat(b.views[v]!.worldLandmarks), flat(a.views[v]!.worldLandmarks), 21);
+      const deg = (Math.hypot(...rotationToRodrigues(r)) * 180) / Math.PI;
+      expect(deg).toBeGreaterThan(2);
+      expect(deg).toBeLessThan(6);
+    }
+  });
+
+  it("'auto' estimates the principal point (with a prior) near the truth", async () => {
+    const set = syntheticCalibrationSet({ seed: 10 });
+    const r = await solveIntrinsics(set.views, set.imageSize);
+    expect(r.principalPointEstimated).toBe(true);
+    expect(Math.abs(r.cx - set.truth.cx)).toBeLessThan(0.04 * set.imageSize.width);
+    expect(Math.abs(r.cy - set.truth.cy)).toBeLessThan(0.04 * set.imageSize.height);
+  });
+});
