@@ -100,6 +100,11 @@ export class Session {
     return this.trackingState;
   }
 
+  /** Forget the face's measured scale (after the scale reference changed, for example a card measurement). */
+  resetFace(): void {
+    this.face.reset();
+  }
+
   setSource(source: FrameSource | null): void {
     this.source = source;
     this.face.reset();

@@ -23,6 +23,7 @@ import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../tracking/canon
 import type { LightNormalization } from '../tracking/protocol.js';
 import { ImageSource, VideoSource, isVideoUrl, openCamera } from './frame-sources.js';
 import { runCalibrationFlow, type CalibrateOptions, type CalibrationResult } from './calibration-flow.js';
+import { runCardFlow, type CardScaleOptions, type CardScaleResult } from './card-flow.js';
 import { VIEWER_STYLES } from './styles.js';
 
 /** Relative error of a card-measured face scale (docs/scale.md). */
@@ -412,6 +413,62 @@ export class TryOnViewer extends ElementBase {
       this.calibrating = false;
       this.toggleAttribute('calibrating', false);
       session.requestTrackers('hand', false);
+    }
+  }
+
+  /**
+   * Measures the shopper's face scale with an ID-1 card held flat against the forehead: detects the card
+   * in the current frame, lets the shopper drag its corners where detection is unsure, and stores the
+   * iris diameter and pupillary distance in millimetres (`scaleSource` becomes 'card'). Needs a tracked
+   * face (mount a face item first). Rejects with `scale-failed`, `aborted` or `asset-load-failed` (opencv).
+   */
+  async measureCardScale(options: CardScaleOptions = {}): Promise<CardScaleResult> {
+    const session = this.requireSession();
+    const layer = this.root.querySelector<HTMLElement>('.calibration')!;
+    this.toggleAttribute('calibrating', true);
+    try {
+      const result = await runCardFlow(
+        {
+          container: layer,
+          snapshot: () => {
+            const frame = session.lastFrame;
+            const source = this.getAttribute('source') === 'image' ? this.root.querySelector('img')! : this.root.querySelector('video')!;
+            const size = this.currentSource?.size();
+            if (!frame || !size) return null;
+            const canvas = document.createElement('canvas');
+            canvas.width = size.width;
+            canvas.height = size.height;
+            const ctx = canvas.getContext('2d', { willReadFrequently: true })!;
+            ctx.drawImage(source, 0, 0, size.width, size.height);
+            return { image: ctx.getImageData(0, 0, size.width, size.height), frame };
+          },
+          layout: () => {
+            const rect = this.getBoundingClientRect();
+            return { width: rect.width, height: rect.height, fit: this.fit, mirror: this.mirrored() };
+          },
+          openCVUrl: assetUrls(this.assetBase, document.baseURI, import.meta.url).opencv,
+        },
+        options,
+      );
+      const profile: CalibrationProfile = {
+        ...(this.profile ?? {}),
+        faceScale: { irisDiameterMm: result.irisDiameterMm, pupillaryDistanceMm: result.pupillaryDistanceMm, source: 'card', measuredAt: result.measuredAt },
+      };
+      if (options.store !== false && this.profileKey) {
+        await this.profileStore().put(this.profileKey, profile).catch((error: unknown) =>
+          this.emitError(toTryOnError(error, 'storage-failed', 'The card measurement could not be stored on this device; it applies until the page closes')));
+      }
+      this.profile = profile;
+      session.resetFace();
+      this.currentSource?.refresh();
+      this.emitCalibrationChange();
+      return result;
+    } catch (error) {
+      const e = toTryOnError(error, 'scale-failed', 'The card could not be measured');
+      this.emitError(e);
+      throw e;
+    } finally {
+      this.toggleAttribute('calibrating', false);
     }
   }
 

@@ -79,7 +79,8 @@ describe('viewer.calibrate()', function () {
       const abort = new AbortController();
       const progress = [];
       const running = viewer.calibrate({ signal: abort.signal, onProgress: (p) => progress.push(p) });
-      await new Promise((r) => setTimeout(r, 4000));
+      // Wait for a few tracked frames (slow on a loaded 2-core machine).
+      for (let t = 0; t < 120 && progress.length < 5; t++) await new Promise((r) => setTimeout(r, 250));
       assert(viewer.hasAttribute('calibrating'), 'calibrating is reflected');
       assert(viewer.shadowRoot.querySelector('[part="calibration-panel"]'), 'the overlay guides the shopper');
       abort.abort();
@@ -88,7 +89,7 @@ describe('viewer.calibrate()', function () {
       assertEqual(cancelled?.code, 'aborted');
       assert(!viewer.hasAttribute('calibrating'), 'calibrating cleared');
       assert(!viewer.shadowRoot.querySelector('[part="calibration-panel"]'), 'overlay removed');
-      assert(progress.length > 3, `progress reported (${progress.length} frames)`);
+      assert(progress.length >= 5, `progress reported (${progress.length} frames)`);
 
       // 2. Run to convergence with a target the rendered data reaches in time.
       const changes = [];

@@ -11,10 +11,10 @@ import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadImage, toImageData } from './helpers/images.js';
 import { createFaceLandmarker } from './helpers/mediapipe.js';
+import { IRIS_MM, apply, cameraFromK, cardMesh, photoMesh, project as projectK, render, rotation } from './helpers/card-scene.js';
 import { detectCard } from '/src/calibration/card-detect.ts';
 import {
   ID1_CARD_MM,
-  IRIS_OFFSET_MM,
   cardPoseFromCorners,
   faceScaleFromCard,
   irisFromFaceLandmarks,
@@ -25,127 +25,8 @@ const OPENCV_URL = '/assets/opencv/index.js';
 const W = 640;
 const H = 480;
 const K = { fx: 600, fy: 600, cx: 319.5, cy: 239.5, width: W, height: H };
-const IRIS_MM = 11.7;
 // Set to true to log detector diagnostics and each rendered frame as a JPEG data URL.
 const DEBUG = false;
-const EYES_BELOW_CARD_MM = 44;
-
-/** Row-major 3x3 rotation from pitch (about x), yaw (about y), roll (about z), degrees; R = Rz Ry Rx. */
-function rotation(pitch, yaw, roll) {
-  const e = new THREE.Euler((pitch * Math.PI) / 180, (yaw * Math.PI) / 180, (roll * Math.PI) / 180, 'XYZ');
-  const m = new THREE.Matrix4().makeRotationFromEuler(e).elements; // column-major
-  return [m[0], m[4], m[8], m[1], m[5], m[9], m[2], m[6], m[10]];
-}
-const apply = (R, t, [X, Y, Z]) => ({
-  x: R[0] * X + R[1] * Y + R[2] * Z + t.x,
-  y: R[3] * X + R[4] * Y + R[5] * Z + t.y,
-  z: R[6] * X + R[7] * Y + R[8] * Z + t.z,
-});
-/** Pinhole projection, OpenCV convention (pixel centres at integer coordinates). */
-const project = (P) => ({ x: K.fx * (P.x / P.z) + K.cx, y: K.fy * (P.y / P.z) + K.cy });
-
-/** A three.js camera that projects exactly like K (OpenCV pixel u lands on window coordinate u + 0.5). */
-function cameraFromK(near = 10, far = 5000) {
-  const cam = new THREE.PerspectiveCamera();
-  const m = new THREE.Matrix4().set(
-    (2 * K.fx) / W, 0, 1 - (2 * (K.cx + 0.5)) / W, 0,
-    0, (2 * K.fy) / H, (2 * (K.cy + 0.5)) / H - 1, 0,
-    0, 0, -(far + near) / (far - near), (-2 * far * near) / (far - near),
-    0, 0, -1, 0,
-  );
-  cam.projectionMatrix.copy(m);
-  cam.projectionMatrixInverse.copy(m).invert();
-  return cam;
-}
-
-/** An ID-1 card texture: light background, printed blocks and text, a chip. */
-function cardTexture() {
-  const c = document.createElement('canvas');
-  c.width = 856;
-  c.height = 540;
-  const g = c.getContext('2d');
-  const grad = g.createLinearGradient(0, 0, 856, 540);
-  grad.addColorStop(0, '#eef3f8');
-  grad.addColorStop(1, '#d9e4ee');
-  g.fillStyle = grad;
-  g.fillRect(0, 0, 856, 540);
-  g.fillStyle = '#2b4f7a';
-  g.fillRect(40, 36, 300, 56); // bank name band
-  g.fillStyle = '#ffffff';
-  g.font = 'bold 40px sans-serif';
-  g.fillText('TRUESIZE BANK', 52, 78);
-  g.fillStyle = '#c9a646'; // chip
-  g.fillRect(90, 200, 110, 84);
-  g.strokeStyle = '#8a6d1f';
-  g.lineWidth = 3;
-  g.strokeRect(90, 200, 110, 84);
-  g.beginPath();
-  g.moveTo(145, 200);
-  g.lineTo(145, 284);
-  g.moveTo(90, 242);
-  g.lineTo(200, 242);
-  g.stroke();
-  g.fillStyle = '#34383c';
-  g.font = '44px monospace';
-  g.fillText('4000 1234 5678 9010', 70, 380);
-  g.font = '28px sans-serif';
-  g.fillText('VALID THRU 12/29', 420, 440);
-  g.fillText('A N OTHER', 70, 480);
-  g.fillStyle = 'rgba(220,60,50,0.8)';
-  g.beginPath();
-  g.arc(700, 440, 50, 0, 2 * Math.PI);
-  g.fill();
-  const tex = new THREE.CanvasTexture(c);
-  tex.flipY = false;
-  tex.colorSpace = THREE.SRGBColorSpace;
-  return tex;
-}
-
-function cardMesh() {
-  const w = ID1_CARD_MM.width;
-  const h = ID1_CARD_MM.height;
-  const r = 3.18; // ISO/IEC 7810 corner radius
-  const s = new THREE.Shape();
-  s.moveTo(-w / 2 + r, -h / 2);
-  s.lineTo(w / 2 - r, -h / 2);
-  s.quadraticCurveTo(w / 2, -h / 2, w / 2, -h / 2 + r);
-  s.lineTo(w / 2, h / 2 - r);
-  s.quadraticCurveTo(w / 2, h / 2, w / 2 - r, h / 2);
-  s.lineTo(-w / 2 + r, h / 2);
-  s.quadraticCurveTo(-w / 2, h / 2, -w / 2, h / 2 - r);
-  s.lineTo(-w / 2, -h / 2 + r);
-  s.quadraticCurveTo(-w / 2, -h / 2, -w / 2 + r, -h / 2);
-  const geo = new THREE.ShapeGeometry(s, 12);
-  const pos = geo.attributes.position;
-  const uv = geo.attributes.uv;
-  for (let i = 0; i < pos.count; i++) uv.setXY(i, (pos.getX(i) + w / 2) / w, (pos.getY(i) + h / 2) / h);
-  return new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ map: cardTexture(), side: THREE.DoubleSide }));
-}
-
-async function photoMesh(img, irisPx, irisMid) {
-  const s = IRIS_MM / irisPx; // mm per photo pixel
-  const tex = new THREE.Texture(img);
-  tex.flipY = false;
-  tex.colorSpace = THREE.SRGBColorSpace;
-  tex.needsUpdate = true;
-  const geo = new THREE.PlaneGeometry(img.naturalWidth * s, img.naturalHeight * s);
-  const mesh = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ map: tex, side: THREE.DoubleSide }));
-  // Head coordinates (OpenCV axes, card centre at the origin): iris midpoint at (0, 44, 22).
-  mesh.position.set(
-    (img.naturalWidth / 2 - irisMid.x) * s,
-    EYES_BELOW_CARD_MM + (img.naturalHeight / 2 - irisMid.y) * s,
-    IRIS_OFFSET_MM,
-  );
-  return mesh;
-}
-
-function render(renderer, camera, scene, head, R, t) {
-  const m = new THREE.Matrix4().set(R[0], R[1], R[2], t.x, R[3], R[4], R[5], t.y, R[6], R[7], R[8], t.z, 0, 0, 0, 1);
-  head.matrix.copy(m);
-  head.matrixAutoUpdate = false;
-  renderer.render(scene, camera);
-  return toImageData(renderer.domElement, W, H);
-}
 
 const POSES = [
   { pitch: 0, yaw: 0, roll: 0, t: { x: 0, y: -45, z: 450 } },
@@ -172,7 +53,7 @@ describe('ID-1 card ruler on a rendered face (three.js, SwiftShader)', () => {
     renderer.setSize(W, H, false);
     const scene = new THREE.Scene();
     scene.background = new THREE.Color(0x303438);
-    const camera = cameraFromK();
+    const camera = cameraFromK(K);
     const world = new THREE.Group(); // OpenCV camera axes (x right, y down, z forward) inside GL's
     world.scale.set(1, -1, -1);
     scene.add(world);
@@ -190,8 +71,8 @@ describe('ID-1 card ruler on a rendered face (three.js, SwiftShader)', () => {
     try {
       for (const p of POSES) {
         const R = rotation(p.pitch, p.yaw, p.roll);
-        const frame = render(renderer, camera, scene, head, R, p.t);
-        const truth = [[-w, -h, 0], [w, -h, 0], [w, h, 0], [-w, h, 0]].map((X) => project(apply(R, p.t, X)));
+        const frame = render(renderer, camera, scene, head, R, p.t, K);
+        const truth = [[-w, -h, 0], [w, -h, 0], [w, h, 0], [-w, h, 0]].map((X) => projectK(K, apply(R, p.t, X)));
         const det = await detectCard(frame, { openCVUrl: OPENCV_URL, intrinsics: K, debug: DEBUG ? (m) => console.log(m) : undefined });
         if (DEBUG) console.log('FRAME ' + renderer.domElement.toDataURL('image/jpeg', 0.9));
         assert(det.corners, `pose ${JSON.stringify(p)}: no card found (${det.reason})`);

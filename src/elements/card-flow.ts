@@ -1,0 +1,174 @@
+/**
+ * Measuring the shopper's face scale with an ID-1 card (85.60 x 53.98 mm) held flat against the forehead.
+ * The viewer freezes a frame, finds the card's quadrilateral above the eyes (opencv.js, loaded only
+ * here), shows it with four draggable corner handles so the shopper can fix an unsure detection, and turns
+ * the confirmed corners into the iris diameter and pupillary distance in millimetres.
+ */
+import { TryOnError } from '../core/errors.js';
+import type { FrameState } from '../core/frame-state.js';
+import { imagePointToView, imageToView, viewPointToImage, type ViewLayout } from '../math/projection.js';
+import type { Intrinsics, Vec2 } from '../math/types.js';
+import type { FaceScale } from '../calibration/card-scale.js';
+
+export interface CardScaleOptions {
+  /** Skip the corner editor when detection is confident (>= `autoConfirmConfidence`). Default false. */
+  autoConfirm?: boolean;
+  /** Default 0.8. */
+  autoConfirmConfidence?: number;
+  /** Cancels (rejects with `aborted`). */
+  signal?: AbortSignal;
+  /** Store the measured scale for this camera (default true). */
+  store?: boolean;
+}
+
+export interface CardScaleResult extends FaceScale {
+  /** The corners used (TL, TR, BR, BL), image pixels. */
+  corners: [Vec2, Vec2, Vec2, Vec2];
+  /** Detection confidence 0..1 (0 when the shopper placed the corners by hand). */
+  detectionConfidence: number;
+  /** Whether the shopper moved a corner. */
+  adjusted: boolean;
+  measuredAt: string;
+}
+
+export interface CardFlowHost {
+  container: HTMLElement;
+  /** The current frame's pixels, its face landmarks (pixels) and intrinsics. */
+  snapshot(): { image: ImageData; frame: FrameState } | null;
+  layout(): ViewLayout;
+  openCVUrl: string;
+}
+
+const HANDLE = 22;
+
+export async function runCardFlow(host: CardFlowHost, options: CardScaleOptions = {}): Promise<CardScaleResult> {
+  const shot = host.snapshot();
+  if (!shot || !shot.frame.face) {
+    throw new TryOnError('scale-failed', 'No face is tracked: look at the camera and hold the card flat against your forehead, then try again.');
+  }
+  const { image, frame } = shot;
+  const face = frame.face!;
+  const K: Intrinsics = frame.intrinsics;
+  const [{ detectCard, foreheadRegion }, { cardPoseFromCorners, faceScaleFromCard }] = await Promise.all([
+    import('../calibration/card-detect.js'),
+    import('../calibration/card-scale.js'),
+  ]);
+  const landmarks = face.landmarks;
+  const region = foreheadRegion(landmarks, image.width, image.height);
+  let detection;
+  try {
+    detection = await detectCard(image, { openCVUrl: host.openCVUrl, intrinsics: K, region });
+  } catch (error) {
+    if (error instanceof TryOnError && error.code === 'asset-load-failed') throw error;
+    detection = { corners: null, confidence: 0 as const, reason: String((error as Error).message ?? error) };
+  }
+  const detected = detection.corners !== null;
+  // Without a detection, start from a card-sized box on the forehead for the shopper to drag.
+  const corners: [Vec2, Vec2, Vec2, Vec2] = detection.corners
+    ? (detection.corners.map((p) => ({ ...p })) as [Vec2, Vec2, Vec2, Vec2])
+    : [
+        { x: region.x + region.width * 0.2, y: region.y + region.height * 0.25 },
+        { x: region.x + region.width * 0.8, y: region.y + region.height * 0.25 },
+        { x: region.x + region.width * 0.8, y: region.y + region.height * 0.75 },
+        { x: region.x + region.width * 0.2, y: region.y + region.height * 0.75 },
+      ];
+  let adjusted = false;
+  const confirmNow = detected && options.autoConfirm && detection.confidence >= (options.autoConfirmConfidence ?? 0.8);
+  if (!confirmNow) {
+    adjusted = await editCorners(host, image, corners, detected ? detection.confidence : 0, detection.reason, options.signal);
+  }
+  const pose = cardPoseFromCorners(corners, K);
+  const iris = [FACE_IRIS(468), FACE_IRIS(473)].map((ids) => ids.map((i) => landmarks[i]!)) as [Vec2[], Vec2[]];
+  const scale = faceScaleFromCard(pose, K, iris);
+  if (!scale.plausible) {
+    throw new TryOnError('scale-failed', `The card measurement gives an implausible iris of ${scale.irisDiameterMm.toFixed(1)} mm: hold the card flat against your forehead, all four corners visible, and try again.`);
+  }
+  return { ...scale, corners, detectionConfidence: detected ? detection.confidence : 0, adjusted, measuredAt: new Date().toISOString() };
+}
+
+const FACE_IRIS = (centre: number) => [centre, centre + 1, centre + 2, centre + 3, centre + 4];
+
+/** Shows the frozen frame with the quad; resolves (adjusted?) on confirm, rejects on cancel. */
+function editCorners(
+  host: CardFlowHost, image: ImageData, corners: Vec2[], confidence: number, reason: string | undefined, signal?: AbortSignal,
+): Promise<boolean> {
+  const doc = host.container.ownerDocument;
+  const layout = host.layout();
+  const map = imageToView(image.width, image.height, layout);
+  const canvas = doc.createElement('canvas');
+  canvas.setAttribute('part', 'card-editor');
+  canvas.style.cssText = 'position:absolute;inset:0;width:100%;height:100%;touch-action:none;cursor:crosshair';
+  const dpr = globalThis.devicePixelRatio || 1;
+  canvas.width = Math.round(layout.width * dpr);
+  canvas.height = Math.round(layout.height * dpr);
+  const panel = doc.createElement('div');
+  panel.setAttribute('part', 'card-panel');
+  panel.style.cssText = 'position:absolute;left:0;right:0;bottom:0;padding:0.8em 1em;background:var(--tryon-overlay-background,rgba(0,0,0,.72));display:flex;gap:0.6em;align-items:center;flex-wrap:wrap';
+  const text = confidence > 0
+    ? `Card found (${Math.round(confidence * 100)} % sure). Drag the corners onto the card's corners if needed.`
+    : `No card found${reason ? ` (${reason})` : ''}. Drag the four corners onto your card's corners.`;
+  panel.innerHTML = `<span part="card-prompt"></span><button type="button" part="card-confirm">Use these corners</button><button type="button" part="card-cancel">Cancel</button>`;
+  panel.querySelector('span')!.textContent = text;
+  host.container.replaceChildren(canvas, panel);
+  const frame = doc.createElement('canvas');
+  frame.width = image.width;
+  frame.height = image.height;
+  frame.getContext('2d')!.putImageData(image, 0, 0);
+  const ctx = canvas.getContext('2d')!;
+  let adjusted = false;
+  let dragging = -1;
+  const draw = () => {
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, layout.width, layout.height);
+    ctx.save();
+    if (map.mirror) { ctx.translate(layout.width, 0); ctx.scale(-1, 1); }
+    ctx.drawImage(frame, map.offsetX, map.offsetY, image.width * map.scaleX, image.height * map.scaleY);
+    ctx.restore();
+    const v = corners.map((p) => imagePointToView(map, p));
+    ctx.strokeStyle = '#3ddc84';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    v.forEach((p, i) => (i ? ctx.lineTo(p.x, p.y) : ctx.moveTo(p.x, p.y)));
+    ctx.closePath();
+    ctx.stroke();
+    for (const p of v) {
+      ctx.beginPath();
+      ctx.arc(p.x, p.y, HANDLE / 2, 0, Math.PI * 2);
+      ctx.stroke();
+    }
+  };
+  const local = (e: PointerEvent) => {
+    const r = canvas.getBoundingClientRect();
+    return { x: ((e.clientX - r.left) / r.width) * layout.width, y: ((e.clientY - r.top) / r.height) * layout.height };
+  };
+  canvas.addEventListener('pointerdown', (e) => {
+    const p = local(e);
+    const v = corners.map((c) => imagePointToView(map, c));
+    let best = -1, bestD = HANDLE * 1.5;
+    v.forEach((c, i) => { const d = Math.hypot(c.x - p.x, c.y - p.y); if (d < bestD) { bestD = d; best = i; } });
+    dragging = best;
+    if (best >= 0) canvas.setPointerCapture?.(e.pointerId);
+  });
+  canvas.addEventListener('pointermove', (e) => {
+    if (dragging < 0) return;
+    corners[dragging] = viewPointToImage(map, local(e));
+    adjusted = true;
+    draw();
+  });
+  const up = () => { dragging = -1; };
+  canvas.addEventListener('pointerup', up);
+  canvas.addEventListener('pointercancel', up);
+  draw();
+  return new Promise<boolean>((resolve, reject) => {
+    const done = (error: TryOnError | null) => {
+      signal?.removeEventListener('abort', onAbort);
+      host.container.replaceChildren();
+      if (error) reject(error);
+      else resolve(adjusted);
+    };
+    const onAbort = () => done(new TryOnError('aborted', 'The card measurement was cancelled.'));
+    signal?.addEventListener('abort', onAbort);
+    panel.querySelector('[part="card-confirm"]')!.addEventListener('click', () => done(null));
+    panel.querySelector('[part="card-cancel"]')!.addEventListener('click', onAbort);
+  });
+}

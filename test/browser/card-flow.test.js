@@ -1,0 +1,112 @@
+// viewer.measureCardScale(): an ID-1 card on the forehead of a rendered face photo (known K) is found,
+// shown with draggable corners, and turned into the shopper's iris diameter and pupillary distance, which
+// then become the scale in force ('card').
+import * as THREE from 'three';
+import '/dist/define.js';
+import { assert, assertEqual } from './helpers/assert.js';
+import { IRIS_MM, cameraFromK, cardMesh, photoMesh, render, rotation } from './helpers/card-scene.js';
+import { loadImage, toImageData } from './helpers/images.js';
+import { createFaceLandmarker } from './helpers/mediapipe.js';
+
+const PHOTO = '/assets/media/faces/face_frontal_obama_pd.jpg';
+const K = { fx: 600, fy: 600, cx: 319.5, cy: 239.5, width: 640, height: 480 };
+const GLASSES = {
+  type: 'glasses', id: 'g', units: 'mm',
+  sizes: [{ id: 'M', lensWidth: 52, bridgeWidth: 18, templeLength: 145, frameWidth: 135, lensHeight: 40 }],
+};
+
+/** Renders the face photo with the card on its forehead at 450 mm, as a PNG object URL. */
+async function cardOnFace() {
+  const img = await loadImage(PHOTO);
+  const face = await createFaceLandmarker();
+  const lm = face.detect(toImageData(img)).faceLandmarks[0];
+  face.close();
+  const px = (i) => ({ x: lm[i].x * img.naturalWidth, y: lm[i].y * img.naturalHeight });
+  const irisPx = (Math.hypot(px(469).x - px(471).x, px(469).y - px(471).y) + Math.hypot(px(474).x - px(476).x, px(474).y - px(476).y)) / 2;
+  const irisMid = { x: (px(468).x + px(473).x) / 2, y: (px(468).y + px(473).y) / 2 };
+  const canvas = document.createElement('canvas');
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(K.width, K.height, false);
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x303438);
+  const world = new THREE.Group();
+  world.scale.set(1, -1, -1);
+  scene.add(world);
+  const head = new THREE.Group();
+  world.add(head);
+  head.add(cardMesh());
+  head.add(await photoMesh(img, irisPx, irisMid));
+  render(renderer, cameraFromK(K), scene, head, rotation(0, 0, 0), { x: 0, y: -45, z: 450 }, K);
+  const blob = await new Promise((r) => canvas.toBlob(r, 'image/png'));
+  renderer.dispose();
+  return URL.createObjectURL(blob);
+}
+
+function waitFor(target, name, predicate = () => true, timeout = 60000) {
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`no ${name} within ${timeout} ms`)), timeout);
+    target.addEventListener(name, function handler(e) {
+      if (!predicate(e)) return;
+      clearTimeout(timer);
+      target.removeEventListener(name, handler);
+      resolve(e);
+    });
+  });
+}
+
+describe('viewer.measureCardScale()', function () {
+  this.timeout(180000);
+  let url;
+  before(async () => {
+    url = await cardOnFace();
+  });
+
+  it('measures the iris from the card, lets the shopper drag corners, and puts the card scale in force', async () => {
+    const viewer = document.createElement('tryon-viewer');
+    viewer.setAttribute('asset-base', '/assets/');
+    viewer.style.width = '640px';
+    viewer.style.height = '480px';
+    viewer.intrinsics = K;
+    document.body.append(viewer);
+    try {
+      viewer.src = url;
+      await viewer.mount(GLASSES);
+      await waitFor(viewer, 'tryon-fit');
+      // 1. Detected and confirmed automatically.
+      const auto = await viewer.measureCardScale({ autoConfirm: true });
+      console.log(`card: confidence ${auto.detectionConfidence.toFixed(2)}, card at ${auto.cardDistanceMm.toFixed(1)} mm (true 450), iris ${auto.irisDiameterMm.toFixed(2)} mm (photo sized to ${IRIS_MM}), PD ${auto.pupillaryDistanceMm.toFixed(1)} mm`);
+      assert(auto.detectionConfidence > 0.5, 'the card was detected');
+      assert(Math.abs(auto.cardDistanceMm / 450 - 1) < 0.03, `card distance ${auto.cardDistanceMm}`);
+      assert(Math.abs(auto.irisDiameterMm / IRIS_MM - 1) < 0.1, `iris ${auto.irisDiameterMm} mm`);
+      assertEqual(viewer.calibration.faceScale.source, 'card');
+      const fit = await waitFor(viewer, 'tryon-fit', (e) => e.detail.scaleSource === 'card');
+      assert(fit.detail.pupillaryDistance > 50 && fit.detail.pupillaryDistance < 75, 'fit uses the card scale');
+
+      // 2. The corner editor: drag one corner 30 px, confirm; the result says it was adjusted.
+      const running = viewer.measureCardScale();
+      let editor = null;
+      for (let i = 0; i < 100 && !editor; i++) {
+        await new Promise((r) => setTimeout(r, 100));
+        editor = viewer.shadowRoot.querySelector('[part="card-editor"]');
+      }
+      assert(editor, 'the corner editor is shown');
+      const first = (await Promise.race([running.then(() => null), Promise.resolve('pending')]));
+      assertEqual(first, 'pending', 'waits for the shopper');
+      const rect = editor.getBoundingClientRect();
+      const corner = auto.corners[0];
+      const at = (x, y) => ({ clientX: rect.left + (x / K.width) * rect.width, clientY: rect.top + (y / K.height) * rect.height, pointerId: 1, bubbles: true });
+      editor.dispatchEvent(new PointerEvent('pointerdown', at(corner.x, corner.y)));
+      editor.dispatchEvent(new PointerEvent('pointermove', at(corner.x - 3, corner.y - 2)));
+      editor.dispatchEvent(new PointerEvent('pointerup', at(corner.x - 3, corner.y - 2)));
+      viewer.shadowRoot.querySelector('[part="card-confirm"]').click();
+      const manual = await running;
+      assert(manual.adjusted, 'the drag was applied');
+      assert(Math.abs(manual.corners[0].x - (corner.x - 3)) < 1.5, `corner moved to ${manual.corners[0].x}`);
+      assert(!viewer.shadowRoot.querySelector('[part="card-editor"]'), 'editor closed');
+    } finally {
+      viewer.remove();
+      URL.revokeObjectURL(url);
+    }
+  });
+});

@@ -1,0 +1,128 @@
+// The card-on-a-face scene shared by the card ruler tests: a face photo sized so its iris is 11.7 mm, an
+// ID-1 card flat on the forehead IRIS_OFFSET_MM in front of the iris plane, a camera that projects like K.
+import * as THREE from 'three';
+import { toImageData } from './images.js';
+import { ID1_CARD_MM, IRIS_OFFSET_MM } from '/src/calibration/card-scale.ts';
+
+export const IRIS_MM = 11.7;
+export const EYES_BELOW_CARD_MM = 44;
+
+/** Row-major 3x3 rotation from pitch (about x), yaw (about y), roll (about z), degrees; R = Rz Ry Rx. */
+export function rotation(pitch, yaw, roll) {
+  const e = new THREE.Euler((pitch * Math.PI) / 180, (yaw * Math.PI) / 180, (roll * Math.PI) / 180, 'XYZ');
+  const m = new THREE.Matrix4().makeRotationFromEuler(e).elements; // column-major
+  return [m[0], m[4], m[8], m[1], m[5], m[9], m[2], m[6], m[10]];
+}
+export const apply = (R, t, [X, Y, Z]) => ({
+  x: R[0] * X + R[1] * Y + R[2] * Z + t.x,
+  y: R[3] * X + R[4] * Y + R[5] * Z + t.y,
+  z: R[6] * X + R[7] * Y + R[8] * Z + t.z,
+});
+/** Pinhole projection, OpenCV convention (pixel centres at integer coordinates). */
+export const project = (K, P) => ({ x: K.fx * (P.x / P.z) + K.cx, y: K.fy * (P.y / P.z) + K.cy });
+
+/** A three.js camera that projects exactly like K (OpenCV pixel u lands on window coordinate u + 0.5). */
+export function cameraFromK(K, near = 10, far = 5000) {
+  const W = K.width;
+  const H = K.height;
+  const cam = new THREE.PerspectiveCamera();
+  const m = new THREE.Matrix4().set(
+    (2 * K.fx) / W, 0, 1 - (2 * (K.cx + 0.5)) / W, 0,
+    0, (2 * K.fy) / H, (2 * (K.cy + 0.5)) / H - 1, 0,
+    0, 0, -(far + near) / (far - near), (-2 * far * near) / (far - near),
+    0, 0, -1, 0,
+  );
+  cam.projectionMatrix.copy(m);
+  cam.projectionMatrixInverse.copy(m).invert();
+  return cam;
+}
+
+/** An ID-1 card texture: light background, printed blocks and text, a chip. */
+export function cardTexture() {
+  const c = document.createElement('canvas');
+  c.width = 856;
+  c.height = 540;
+  const g = c.getContext('2d');
+  const grad = g.createLinearGradient(0, 0, 856, 540);
+  grad.addColorStop(0, '#eef3f8');
+  grad.addColorStop(1, '#d9e4ee');
+  g.fillStyle = grad;
+  g.fillRect(0, 0, 856, 540);
+  g.fillStyle = '#2b4f7a';
+  g.fillRect(40, 36, 300, 56); // bank name band
+  g.fillStyle = '#ffffff';
+  g.font = 'bold 40px sans-serif';
+  g.fillText('TRUESIZE BANK', 52, 78);
+  g.fillStyle = '#c9a646'; // chip
+  g.fillRect(90, 200, 110, 84);
+  g.strokeStyle = '#8a6d1f';
+  g.lineWidth = 3;
+  g.strokeRect(90, 200, 110, 84);
+  g.beginPath();
+  g.moveTo(145, 200);
+  g.lineTo(145, 284);
+  g.moveTo(90, 242);
+  g.lineTo(200, 242);
+  g.stroke();
+  g.fillStyle = '#34383c';
+  g.font = '44px monospace';
+  g.fillText('4000 1234 5678 9010', 70, 380);
+  g.font = '28px sans-serif';
+  g.fillText('VALID THRU 12/29', 420, 440);
+  g.fillText('A N OTHER', 70, 480);
+  g.fillStyle = 'rgba(220,60,50,0.8)';
+  g.beginPath();
+  g.arc(700, 440, 50, 0, 2 * Math.PI);
+  g.fill();
+  const tex = new THREE.CanvasTexture(c);
+  tex.flipY = false;
+  tex.colorSpace = THREE.SRGBColorSpace;
+  return tex;
+}
+
+export function cardMesh() {
+  const w = ID1_CARD_MM.width;
+  const h = ID1_CARD_MM.height;
+  const r = 3.18; // ISO/IEC 7810 corner radius
+  const s = new THREE.Shape();
+  s.moveTo(-w / 2 + r, -h / 2);
+  s.lineTo(w / 2 - r, -h / 2);
+  s.quadraticCurveTo(w / 2, -h / 2, w / 2, -h / 2 + r);
+  s.lineTo(w / 2, h / 2 - r);
+  s.quadraticCurveTo(w / 2, h / 2, w / 2 - r, h / 2);
+  s.lineTo(-w / 2 + r, h / 2);
+  s.quadraticCurveTo(-w / 2, h / 2, -w / 2, h / 2 - r);
+  s.lineTo(-w / 2, -h / 2 + r);
+  s.quadraticCurveTo(-w / 2, -h / 2, -w / 2 + r, -h / 2);
+  const geo = new THREE.ShapeGeometry(s, 12);
+  const pos = geo.attributes.position;
+  const uv = geo.attributes.uv;
+  for (let i = 0; i < pos.count; i++) uv.setXY(i, (pos.getX(i) + w / 2) / w, (pos.getY(i) + h / 2) / h);
+  return new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ map: cardTexture(), side: THREE.DoubleSide }));
+}
+
+export async function photoMesh(img, irisPx, irisMid) {
+  const s = IRIS_MM / irisPx; // mm per photo pixel
+  const tex = new THREE.Texture(img);
+  tex.flipY = false;
+  tex.colorSpace = THREE.SRGBColorSpace;
+  tex.needsUpdate = true;
+  const geo = new THREE.PlaneGeometry(img.naturalWidth * s, img.naturalHeight * s);
+  const mesh = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ map: tex, side: THREE.DoubleSide }));
+  // Head coordinates (OpenCV axes, card centre at the origin): iris midpoint at (0, 44, 22).
+  mesh.position.set(
+    (img.naturalWidth / 2 - irisMid.x) * s,
+    EYES_BELOW_CARD_MM + (img.naturalHeight / 2 - irisMid.y) * s,
+    IRIS_OFFSET_MM,
+  );
+  return mesh;
+}
+
+export function render(renderer, camera, scene, head, R, t, K) {
+  const m = new THREE.Matrix4().set(R[0], R[1], R[2], t.x, R[3], R[4], R[5], t.y, R[6], R[7], R[8], t.z, 0, 0, 0, 1);
+  head.matrix.copy(m);
+  head.matrixAutoUpdate = false;
+  renderer.render(scene, camera);
+  return toImageData(renderer.domElement, K.width, K.height);
+}
+
