@@ -211,6 +211,24 @@ function meanShape(worldMm: readonly Float64Array[]): { shape: Float64Array; rot
   return { shape, rotations: out };
 }
 
+/**
+ * The rotation prior is dropped when the tracker's rotations disagree with the free solve's by more than this
+ * many times the prior's std (per-axis RMS). Synthetic sets (3-5 deg orientation error): 2.8-5.4 deg; real
+ * MediaPipe on rendered hands: 15-22 deg, with a systematic component (too little tilt) that no variance
+ * can absorb, so the prior is switched off rather than widened.
+ */
+const ROTATION_PRIOR_CHECK = 2;
+
+/** Per-axis RMS angle (deg) between the solved view rotations and the tracker's (prior) rotations. */
+export function rotationDisagreementDeg(state: BundleState, priors: readonly Mat3[]): number {
+  let s = 0;
+  state.poses.forEach((p, j) => {
+    const d = rotationToRodrigues(mat3Mul(mat3Transpose(priors[j]!), p.r));
+    s += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  });
+  return Math.sqrt(s / (3 * Math.max(1, state.poses.length))) / DEG;
+}
+
 /** RMS angle (deg) of unit normals about their mean direction. */
 export function tiltSpreadDeg(normals: readonly V3[]): number {
   const m = normalize(normals.reduce<V3>((a, n) => [a[0] + n[0], a[1] + n[1], a[2] + n[2]], [0, 0, 0]));
@@ -388,6 +406,19 @@ function solveBundle(
     base.pixelNoise = nm.pixelNoise;
     if (options.articulationMm === undefined) base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
     sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25 });
+  }
+
+  // Data check of the rotation prior: re-solve without it (warm start) and measure the per-axis RMS angle
+  // between those rotations and the tracker's. A real tracker's orientation can be off by tens of degrees,
+  // and systematically (MediaPipe reports too little tilt on strongly tilted or flat hands): a prior that
+  // tight then drags the tilt, and with it f. When the disagreement is well beyond the prior's std, the
+  // prior is wrong for these views and is dropped (widening it does not remove a bias).
+  if (options.rotationPriorDeg === undefined && base.rotationPriorDeg) {
+    const free = bundleAdjust(sol.state, data, { ...base, rotationPriorDeg: 0, maxIterations: 25 });
+    if (rotationDisagreementDeg(free.state, rots) > base.rotationPriorDeg * ROTATION_PRIOR_CHECK) {
+      base.rotationPriorDeg = 0;
+      sol = free;
+    }
   }
 
   // Outlier views: reprojection RMS far above the median.
