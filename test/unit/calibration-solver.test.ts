@@ -1,3 +1,4 @@
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from '@jest/globals';
 import { TryOnError } from '../../src/core/errors.js';
 import { solveIntrinsics, type HandView } from '../../src/calibration/solve-intrinsics.js';
@@ -138,5 +139,28 @@ describe('syntheticCalibrationSet (world landmarks)', () => {
     expect(r.principalPointEstimated).toBe(true);
     expect(Math.abs(r.cx - set.truth.cx)).toBeLessThan(0.04 * set.imageSize.width);
     expect(Math.abs(r.cy - set.truth.cy)).toBeLessThan(0.04 * set.imageSize.height);
+  });
+});
+
+describe('solveIntrinsics on real MediaPipe output (test/fixtures/calibration-mediapipe-views.json)', () => {
+  // HandLandmarker (tasks-vision 1.2.3, full model) on 24 rendered views of the rigged hand, dumped from
+  // test/browser/calibration-e2e.test.js. Its world landmarks' orientation is off by 15-22 deg per axis
+  // (systematically too little tilt): the 5 deg rotation prior must be detected as wrong and dropped.
+  const fixture = JSON.parse(readFileSync(new URL('../fixtures/calibration-mediapipe-views.json', import.meta.url), 'utf8')) as {
+    name: string;
+    K: { width: number; height: number; fx: number };
+    views: { landmarks: [number, number][]; worldLandmarks: [number, number, number][] }[];
+  }[];
+  const toViews = (s: (typeof fixture)[number]): HandView[] =>
+    s.views.map((v) => ({ landmarks: v.landmarks.map(([x, y]) => ({ x, y })), worldLandmarks: v.worldLandmarks.map(([x, y, z]) => ({ x, y, z })) }));
+  it.each(fixture.filter((s) => s.name.startsWith('rigged')).map((s) => [s.name, s] as const))('%s: the rotation prior is checked against the data', async (_name, s) => {
+    const size = { width: s.K.width, height: s.K.height };
+    const auto = await solveIntrinsics(toViews(s), size);
+    const forced = await solveIntrinsics(toViews(s), size, { rotationPriorDeg: 5 });
+    const errAuto = Math.abs(auto.fx / s.K.fx - 1);
+    const errForced = Math.abs(forced.fx / s.K.fx - 1);
+    // Measured: 5.6 % and 7.0 % (forced prior: 16 % and 28 %). The e2e bound (3 %) is not met yet: see docs.
+    expect(errAuto).toBeLessThan(0.09);
+    expect(errAuto).toBeLessThan(errForced / 2);
   });
 });
