@@ -13,6 +13,19 @@ const INTRINSICS_NAMES = {
 };
 
 const mm = (v, digits = 0) => (Number.isFinite(v) ? `${v.toFixed(digits)} mm` : '–');
+const pct = (v) => `${(v * 100).toFixed(1)} %`;
+// Errors that calibrate() / measureCardScale() reject with; shown next to their button, not in the session box.
+const FLOW_ERRORS = new Set(['calibration-timeout', 'calibration-degenerate', 'scale-failed', 'invalid-argument', 'asset-load-failed', 'camera-unavailable']);
+const TILTS = [['left', '◀ left'], ['up', '▲ away'], ['down', '▼ towards'], ['right', 'right ▶']];
+const REASON_WORDS = {
+  'no-hand': 'no hand in view',
+  'low-confidence': 'hand unclear',
+  'not-open': 'fingers not spread',
+  'not-flat': 'hand not flat',
+  'motion-blur': 'moving too fast',
+  'too-similar': 'same view as before',
+};
+let flow = null; // 'calibrate' | 'card' while one runs
 
 if (!product) {
   $('not-found').hidden = false;
@@ -118,13 +131,32 @@ function init(p) {
     t.textContent = words[e.detail.state] ?? e.detail.state;
     if (e.detail.state !== 'tracking') clearFit();
   });
-  function showIntrinsics(source) {
-    $('st-intrinsics').textContent = INTRINSICS_NAMES[source] ?? source;
+  let intrinsicsSource = null;
+  function showIntrinsics(source, detail) {
+    intrinsicsSource = source;
+    let text = INTRINSICS_NAMES[source] ?? source;
+    if (detail && Number.isFinite(detail.fx)) {
+      text += ` · f = ${detail.fx.toFixed(0)} px`;
+      if (source === 'calibrated' && Number.isFinite(detail.fxStd)) text += ` ± ${pct(detail.fxStd)}`; // fxStd is relative here
+    }
+    $('st-intrinsics').textContent = text;
     $('st-intrinsics-note').hidden = source === 'calibrated';
+    updateMeasureButtons();
   }
-  viewer.addEventListener('tryon-calibration-change', (e) => showIntrinsics(e.detail.intrinsicsSource));
+  function showScale(source) {
+    $('st-scale').textContent = SCALE_NAMES[source] ?? String(source);
+    $('fit-scale-note').textContent = source === 'card'
+      ? 'Sizes are scaled from your card measurement, so they are good to about ±1 %.'
+      : source === 'profile'
+        ? 'Sizes are scaled from your saved iris measurement.'
+        : 'Sizes are scaled from an average iris (11.7 mm), so they are good to about ±4 %. Measure with a card (below the viewer) for about ±1 %.';
+  }
+  viewer.addEventListener('tryon-calibration-change', (e) => {
+    showIntrinsics(e.detail.intrinsicsSource, e.detail);
+    showScale(e.detail.scaleSource);
+  });
   viewer.addEventListener('tryon-ready', (e) => {
-    showIntrinsics(e.detail.intrinsicsSource);
+    showIntrinsics(e.detail.intrinsicsSource, viewer.activeIntrinsics);
     $('st-source').textContent = e.detail.source === 'camera' ? `camera (${e.detail.width}×${e.detail.height})` : `sample photo (${e.detail.width}×${e.detail.height})`;
     $('error-box').hidden = true;
   });
@@ -132,6 +164,9 @@ function init(p) {
   // ---- errors and the no-camera fallback ---------------------------------------------------------------
   viewer.addEventListener('tryon-error', (e) => {
     const { code, message } = e.detail;
+    // A cancelled calibration or card measurement is not a failure; the flows show their own errors.
+    if (code === 'aborted') return;
+    if (flow && FLOW_ERRORS.has(code)) return;
     if (code === 'camera-denied' || code === 'camera-unavailable') {
       $('fallback-title').textContent = code === 'camera-denied' ? 'Camera access was blocked' : 'No camera found';
       $('fallback-text').textContent = code === 'camera-denied'
@@ -192,6 +227,149 @@ function init(p) {
     setCameraButtons(false);
     $('st-source').textContent = 'camera stopped';
     $('prompt').hidden = false;
+  });
+
+  // ---- calibration and the card ruler -----------------------------------------------------------------
+  // The viewer reflects its state as attributes (status, source, tracking, calibrating): follow them.
+  function updateMeasureButtons() {
+    const running = viewer.getAttribute('status') === 'running';
+    const source = viewer.getAttribute('source');
+    const busy = flow !== null || viewer.hasAttribute('calibrating');
+    const calib = $('calibrate');
+    const why = $('calib-why');
+    const camera = running && source === 'camera';
+    calib.disabled = !camera || busy;
+    if (flow === 'calibrate') why.textContent = '';
+    else if (running && source === 'image') why.textContent = 'A still photo cannot be calibrated: switch to your camera to calibrate it.';
+    else if (!camera) why.textContent = 'Start your camera to calibrate it.';
+    else why.textContent = intrinsicsSource === 'calibrated' ? 'You can calibrate again, for example in other light.' : '';
+    why.hidden = why.textContent === '';
+    const forget = $('forget-calibration');
+    forget.hidden = intrinsicsSource !== 'calibrated';
+    forget.disabled = busy;
+
+    const card = $('measure-card');
+    const cardWhy = $('card-why');
+    card.disabled = !running || busy || !mounted;
+    if (flow === 'card') cardWhy.textContent = '';
+    else if (!running) cardWhy.textContent = 'Start the camera or pick a sample photo first.';
+    else if (viewer.getAttribute('tracking') !== 'tracking') cardWhy.textContent = 'Needs your face in view: look at the camera.';
+    else cardWhy.textContent = '';
+    cardWhy.hidden = cardWhy.textContent === '';
+  }
+  new MutationObserver(updateMeasureButtons).observe(viewer, { attributes: true, attributeFilter: ['status', 'source', 'tracking', 'calibrating'] });
+  updateMeasureButtons();
+
+  const tilts = $('calib-tilts');
+  for (const [dir, label] of TILTS) {
+    const li = document.createElement('li');
+    li.dataset.dir = dir;
+    li.dataset.covered = 'false';
+    li.innerHTML = '<span aria-hidden="true"></span> <span class="visually-hidden"></span>';
+    li.firstElementChild.textContent = label;
+    li.lastElementChild.textContent = `${dir === 'up' ? 'away' : dir === 'down' ? 'towards you' : dir}: not yet`;
+    tilts.append(li);
+  }
+  // Keyboard and screen-reader users: move focus into the viewer's own overlay (its documented parts) once it
+  // appears, so its Cancel / confirm button is one key press away.
+  function focusPart(part) {
+    const until = performance.now() + 15000;
+    const tick = () => {
+      const el = viewer.shadowRoot?.querySelector(`[part~="${part}"]`);
+      if (el) {
+        viewer.scrollIntoView({ block: 'nearest', behavior: 'smooth' });
+        el.focus({ preventScroll: true });
+      } else if (flow && performance.now() < until) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  }
+  let lastProgressPaint = 0;
+  function showProgress(pr, force = false) {
+    const now = performance.now();
+    if (!force && now - lastProgressPaint < 150) return; // onProgress comes every frame
+    lastProgressPaint = now;
+    $('calib-views').textContent = String(pr.acceptedViews);
+    for (const li of tilts.children) {
+      const n = pr.coverage?.[li.dataset.dir] ?? 0;
+      li.dataset.covered = String(n > 0);
+      li.dataset.next = String(pr.nextDirection === li.dataset.dir);
+      const name = li.dataset.dir === 'up' ? 'away' : li.dataset.dir === 'down' ? 'towards you' : li.dataset.dir;
+      li.lastElementChild.textContent = `${name}: ${n > 0 ? `${n} view${n === 1 ? '' : 's'}` : 'not yet'}`;
+      li.title = `${n} view${n === 1 ? '' : 's'}`;
+    }
+    $('calib-f').textContent = Number.isFinite(pr.fx)
+      ? `${pr.fx.toFixed(0)} px ± ${pct(pr.relativeStd)} (target 1 %)`
+      : pr.acceptedViews < 12 ? `measuring after 12 views (${12 - pr.acceptedViews} to go)` : 'solving…';
+    const v = pr.lastVerdict;
+    $('calib-last').textContent = v?.accepted ? 'taken' : REASON_WORDS[v?.reason] ?? v?.reason ?? '–';
+    $('calib-bar').value = Number.isFinite(pr.relativeStd) ? Math.min(1, 0.01 / pr.relativeStd) : Math.min(0.5, pr.acceptedViews / 24);
+  }
+
+  $('calibrate').addEventListener('click', async () => {
+    if (flow) return;
+    flow = 'calibrate';
+    $('calib-result').textContent = 'Calibrating: hold up one open hand and follow the instructions in the viewer (Cancel is there too).';
+    $('calib-result').dataset.kind = 'info';
+    $('calib-progress').hidden = false;
+    showProgress({ acceptedViews: 0, coverage: {}, lastVerdict: null }, true);
+    updateMeasureButtons();
+    focusPart('calibration-cancel');
+    try {
+      const r = await viewer.calibrate({ onProgress: (pr) => showProgress(pr) });
+      $('calib-result').textContent = `Camera calibrated: f = ${r.fx.toFixed(0)} px ± ${pct(r.relativeStd)}. Sizes on this camera now use it.`;
+      $('calib-result').dataset.kind = 'ok';
+    } catch (err) {
+      if (err?.code === 'aborted') {
+        $('calib-result').textContent = 'Calibration cancelled. Nothing was changed.';
+        $('calib-result').dataset.kind = 'info';
+      } else {
+        $('calib-result').textContent = err?.message ?? String(err);
+        $('calib-result').dataset.kind = 'error';
+      }
+    } finally {
+      flow = null;
+      $('calib-progress').hidden = true;
+      updateMeasureButtons();
+      $('calibrate').focus({ preventScroll: true }); // focus was inside the viewer's overlay, which is gone
+    }
+  });
+
+  $('forget-calibration').addEventListener('click', async () => {
+    try {
+      await viewer.clearCalibration();
+      $('calib-result').textContent = 'Calibration forgotten: this camera uses the default camera model again.';
+      $('calib-result').dataset.kind = 'info';
+    } catch (err) {
+      $('calib-result').textContent = err?.message ?? String(err);
+      $('calib-result').dataset.kind = 'error';
+    }
+    $('calibrate').focus({ preventScroll: true });
+  });
+
+  $('measure-card').addEventListener('click', async () => {
+    if (flow) return;
+    flow = 'card';
+    $('card-result').textContent = 'Check the card\'s corners in the viewer: drag them onto your card, then choose "Use these corners".';
+    $('card-result').dataset.kind = 'info';
+    updateMeasureButtons();
+    focusPart('card-confirm');
+    try {
+      const r = await viewer.measureCardScale();
+      $('card-result').textContent = `Measured: iris diameter ${mm(r.irisDiameterMm, 1)}, pupillary distance ${mm(r.pupillaryDistanceMm, 1)}. Sizes are now scaled from the card.`;
+      $('card-result').dataset.kind = 'ok';
+    } catch (err) {
+      if (err?.code === 'aborted') {
+        $('card-result').textContent = 'Card measurement cancelled. Nothing was changed.';
+        $('card-result').dataset.kind = 'info';
+      } else {
+        $('card-result').textContent = err?.message ?? String(err);
+        $('card-result').dataset.kind = 'error';
+      }
+    } finally {
+      flow = null;
+      updateMeasureButtons();
+      $('measure-card').focus({ preventScroll: true });
+    }
   });
 
   // ---- the sample strip ------------------------------------------------------------------------------
