@@ -69,9 +69,12 @@ function centroid(points: readonly Vec2[]): Vec2 {
   return { x: x / points.length, y: y / points.length };
 }
 
-/** Hand-plane normal in the camera frame, pointing towards the camera (MediaPipe world landmarks follow the camera's axes). */
+/** Knuckles and wrist: the rigid palm, without the thumb (which sits below the palm plane) and the fingers. */
+const PALM = [0, 5, 9, 13, 17];
+
+/** Palm-plane normal in the camera frame, pointing towards the camera (MediaPipe world landmarks follow the camera's axes). */
 function planeNormal(world: readonly Vec3[]): Vec3 {
-  const [x, y, z] = fitPlane(world).normal;
+  const [x, y, z] = fitPlane(PALM.map((i) => world[i]!)).normal;
   return z > 0 ? { x: -x, y: -y, z: -z } : { x, y, z };
 }
 
