@@ -137,7 +137,7 @@ function init(p) {
     let text = INTRINSICS_NAMES[source] ?? source;
     if (detail && Number.isFinite(detail.fx)) {
       text += ` · f = ${detail.fx.toFixed(0)} px`;
-      if (source === 'calibrated' && Number.isFinite(detail.fxStd)) text += ` ± ${pct(detail.fxStd)}`; // fxStd is relative here
+      if (source === 'calibrated' && Number.isFinite(detail.relativeStd)) text += ` ± ${pct(detail.relativeStd)}`;
     }
     $('st-intrinsics').textContent = text;
     $('st-intrinsics-note').hidden = source === 'calibrated';

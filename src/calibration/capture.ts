@@ -31,7 +31,7 @@ export interface CaptureOptions {
   /** A new view must differ from every accepted one by this tilt (deg) or this image shift (in hand lengths). Defaults 6 and 0.35. */
   minTiltChangeDeg?: number;
   minShift?: number;
-  /** Tilt (deg) from facing the camera that counts as covering a direction (default 15). */
+  /** Tilt (deg) from the views' mean orientation that counts as covering a direction (default 12). */
   coverageTiltDeg?: number;
   /** Most views kept (default 40). */
   maxViews?: number;
@@ -50,7 +50,7 @@ export interface HandObservation {
 export interface FrameVerdict {
   accepted: boolean;
   reason?: FrameVerdictReason;
-  /** Tilt of the hand plane from facing the camera, degrees, and the direction it leans. */
+  /** Tilt of the palm plane from the views' mean orientation, degrees, and the direction it leans. */
   tiltDeg?: number;
   direction?: TiltDirection | 'centre';
 }
@@ -92,7 +92,7 @@ export class CalibrationCapture {
       maxSpeed: 1.2,
       minTiltChangeDeg: 6,
       minShift: 0.35,
-      coverageTiltDeg: 15,
+      coverageTiltDeg: 12,
       maxViews: 40,
       ...options,
     };
@@ -114,8 +114,7 @@ export class CalibrationCapture {
     this.last = { landmarks: hand.landmarks, time: hand.time };
     if (hand.score < this.o.minScore) return { accepted: false, reason: 'low-confidence' };
     const normal = planeNormal(hand.worldLandmarks);
-    const tiltDeg = (Math.acos(Math.min(1, -normal.z)) * 180) / Math.PI;
-    const direction = this.directionOf(normal, tiltDeg);
+    const { tiltDeg, direction } = this.lean(normal, this.reference());
     const base = { tiltDeg, direction };
     if (openness(hand.worldLandmarks) < this.o.opennessThreshold) return { ...base, accepted: false, reason: 'not-open' };
     if (planarity(hand.worldLandmarks) > this.o.planarityThreshold) return { ...base, accepted: false, reason: 'not-flat' };
@@ -142,11 +141,29 @@ export class CalibrationCapture {
     return { ...base, accepted: true };
   }
 
-  private directionOf(normal: Vec3, tiltDeg: number): TiltDirection | 'centre' {
-    if (tiltDeg < this.o.coverageTiltDeg) return 'centre';
+  /**
+   * The reference orientation tilts are measured from: the mean palm normal of the views taken so far
+   * (facing the camera until there are three). Relative tilt is what makes the focal length observable,
+   * and it is robust to the tracker's bias in absolute orientation (MediaPipe reports too little tilt).
+   */
+  private reference(): Vec3 {
+    if (this.accepted.length < 3) return { x: 0, y: 0, z: -1 };
+    let x = 0, y = 0, z = 0;
+    for (const a of this.accepted) { x += a.normal.x; y += a.normal.y; z += a.normal.z; }
+    const n = Math.hypot(x, y, z) || 1;
+    return { x: x / n, y: y / n, z: z / n };
+  }
+
+  /** How far and which way `normal` leans from `ref`. */
+  private lean(normal: Vec3, ref: Vec3): { tiltDeg: number; direction: TiltDirection | 'centre' } {
+    const cos = normal.x * ref.x + normal.y * ref.y + normal.z * ref.z;
+    const tiltDeg = (Math.acos(Math.max(-1, Math.min(1, cos))) * 180) / Math.PI;
+    if (tiltDeg < this.o.coverageTiltDeg) return { tiltDeg, direction: 'centre' };
     // Camera frame: x right, y down. A normal leaning towards +x means the hand is turned to the right.
-    if (Math.abs(normal.x) >= Math.abs(normal.y)) return normal.x > 0 ? 'right' : 'left';
-    return normal.y > 0 ? 'down' : 'up';
+    const dx = normal.x - ref.x * cos;
+    const dy = normal.y - ref.y * cos;
+    if (Math.abs(dx) >= Math.abs(dy)) return { tiltDeg, direction: dx > 0 ? 'right' : 'left' };
+    return { tiltDeg, direction: dy > 0 ? 'down' : 'up' };
   }
 
   /** Accepted views, oldest first, ready for `solveIntrinsics`. */
@@ -157,10 +174,10 @@ export class CalibrationCapture {
   /** How many accepted views lean each way by at least `coverageTiltDeg`. */
   coverage(): Record<TiltDirection, number> {
     const out: Record<TiltDirection, number> = { left: 0, right: 0, up: 0, down: 0 };
+    const ref = this.reference();
     for (const a of this.accepted) {
-      const tilt = (Math.acos(Math.min(1, -a.normal.z)) * 180) / Math.PI;
-      const d = this.directionOf(a.normal, tilt);
-      if (d !== 'centre') out[d]++;
+      const { direction } = this.lean(a.normal, ref);
+      if (direction !== 'centre') out[direction]++;
     }
     return out;
   }

@@ -48,8 +48,10 @@ export interface TryOnCalibrationChangeDetail {
   cy: number;
   width: number;
   height: number;
-  /** Relative one-sigma uncertainty of fx, when calibrated. */
+  /** One-sigma uncertainty of fx in pixels, when calibrated. */
   fxStd?: number;
+  /** fxStd / fx, when calibrated. */
+  relativeStd?: number;
   scaleSource: ScaleSource;
 }
 

@@ -106,7 +106,7 @@ function editCorners(
   panel.style.cssText = 'position:absolute;left:0;right:0;bottom:0;padding:0.8em 1em;background:var(--tryon-overlay-background,rgba(0,0,0,.72));display:flex;gap:0.6em;align-items:center;flex-wrap:wrap';
   const text = confidence > 0
     ? `Card found (${Math.round(confidence * 100)} % sure). Drag the corners onto the card's corners if needed.`
-    : `No card found${reason ? ` (${reason})` : ''}. Drag the four corners onto your card's corners.`;
+    : `No card found${reason ? ` (${reason.replace(/[.\s]+$/, '')})` : ''}. Drag the four corners onto your card's corners.`;
   panel.innerHTML = `<span part="card-prompt"></span><button type="button" part="card-confirm">Use these corners</button><button type="button" part="card-cancel">Cancel</button>`;
   panel.querySelector('span')!.textContent = text;
   host.container.replaceChildren(canvas, panel);

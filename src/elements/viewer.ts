@@ -71,6 +71,7 @@ const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
  * @attr tracking - Reflected: idle, searching, tracking, lost.
  * @attr source - Reflected: camera, image or video.
  * @attr mirrored - Reflected: present when the view is mirrored.
+ * @attr calibrating - Reflected: present while calibrate() or measureCardScale() runs.
  * @fires tryon-ready - The source runs and its first frame was tracked. Detail: TryOnReadyDetail.
  * @fires tryon-size-change - A product was mounted or its size changed. Detail: {productId, from, to}.
  * @fires tryon-tracking-change - Face tracking state changed. Detail: {state, reason?}.
@@ -91,6 +92,11 @@ const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
  * @csspart permission - The camera-denied overlay.
  * @csspart photo-button - The default "Choose a photo" button.
  * @csspart error - The fatal-error overlay.
+ * @csspart calibration - The layer the calibration and card overlays are drawn in.
+ * @csspart calibration-hand - calibrate(): the tracked hand drawing.
+ * @csspart calibration-panel - calibrate(): the instructions panel (its children: calibration-prompt, calibration-tilts, calibration-progress, calibration-status, calibration-cancel).
+ * @csspart card-editor - measureCardScale(): the frozen frame with draggable corners.
+ * @csspart card-panel - measureCardScale(): the panel (card-prompt, card-confirm, card-cancel).
  * @cssprop --tryon-aspect-ratio - Element aspect ratio (default 4 / 3).
  * @cssprop --tryon-background - Background behind the media (default #111).
  * @cssprop --tryon-foreground - Text colour of overlays (default #fff).
@@ -373,7 +379,7 @@ export class TryOnViewer extends ElementBase {
    */
   async calibrate(options: CalibrateOptions = {}): Promise<CalibrationResult> {
     const session = this.requireSession();
-    if (this.calibrating) throw new TryOnError('invalid-argument', 'A calibration is already running.');
+    if (this.calibrating) throw new TryOnError('invalid-argument', 'A calibration or card measurement is already running.');
     if (this.src && !isVideoUrl(this.src)) {
       const e = new TryOnError('invalid-argument', 'Calibration needs the live camera or a video: remove the src attribute (photo mode) first.');
       this.emitError(e);
@@ -407,7 +413,7 @@ export class TryOnViewer extends ElementBase {
       return result;
     } catch (error) {
       const e = toTryOnError(error, 'calibration-degenerate', 'Calibration failed');
-      this.emitError(e);
+      if (e.code !== 'aborted') this.emitError(e);
       throw e;
     } finally {
       this.calibrating = false;
@@ -424,7 +430,9 @@ export class TryOnViewer extends ElementBase {
    */
   async measureCardScale(options: CardScaleOptions = {}): Promise<CardScaleResult> {
     const session = this.requireSession();
+    if (this.calibrating) throw new TryOnError('invalid-argument', 'A calibration or card measurement is already running.');
     const layer = this.root.querySelector<HTMLElement>('.calibration')!;
+    this.calibrating = true;
     this.toggleAttribute('calibrating', true);
     try {
       const result = await runCardFlow(
@@ -465,9 +473,11 @@ export class TryOnViewer extends ElementBase {
       return result;
     } catch (error) {
       const e = toTryOnError(error, 'scale-failed', 'The card could not be measured');
-      this.emitError(e);
+      // A cancel is the shopper's choice, not an error: the promise says so, no tryon-error.
+      if (e.code !== 'aborted') this.emitError(e);
       throw e;
     } finally {
+      this.calibrating = false;
       this.toggleAttribute('calibrating', false);
     }
   }
@@ -687,7 +697,10 @@ export class TryOnViewer extends ElementBase {
       width: intrinsics.width, height: intrinsics.height, scaleSource: this.resolveScale().info.source,
     };
     const stored = this.profile?.intrinsics;
-    if (source === 'calibrated' && stored) detail.fxStd = stored.fxStd / stored.fx;
+    if (source === 'calibrated' && stored) {
+      detail.fxStd = stored.fxStd;
+      detail.relativeStd = stored.fxStd / stored.fx;
+    }
     this.emit('tryon-calibration-change', detail);
   }
 
