@@ -115,6 +115,11 @@ describe('viewer.calibrate()', function () {
       assertEqual(change.fx, result.fx);
       await viewer.clearCalibration();
       assertEqual(viewer.intrinsicsSource, 'prior');
+
+      // 3. Afterwards the try-on goes on: a photo with a face is tracked again.
+      const tracking = new Promise((resolve) => viewer.addEventListener('tryon-tracking-change', (e) => e.detail.state === 'tracking' && resolve()));
+      viewer.src = '/assets/media/faces/face_frontal_earrings_facepaint_cc0.png';
+      await Promise.race([tracking, new Promise((_, reject) => setTimeout(() => reject(new Error('no face tracked after calibration')), 30000))]);
     } finally {
       viewer.remove();
       source.stop();
