@@ -1,3 +1,6 @@
+// NOT part of `npm test` yet: its 3 % target is not met (see docs/calibration-solver.md); run it with
+// `npm run test:acceptance`.
+//
 // End-to-end acceptance test of the intrinsics calibration with real MediaPipe: three.js (SwiftShader) renders
 // (a) the rigged WebXR generic hand (../shared/media/hand3d), posed by forward kinematics as an open hand
 // with small random finger flex and spread, and (b) a real open-palm photo (../shared/media/hands) as a
@@ -12,7 +15,7 @@
 // Each scenario also logs two controls (not asserted) from the same frames: the solve on the true
 // projections of the subject's joints with MediaPipe's world landmarks, and on the true projections with
 // the true 3D points (perfect data). They separate what the solver does from what the tracker gives it.
-// Status when written: the four 3 % assertions FAIL (rigged hand +5..+13 %, photo plane +300 % and worse);
+// Status (2026-12-13): the four 3 % assertions FAIL (rigged hand +5.6 / +7.0 %, photo plane +126 % and worse);
 // perfect data gives 0.0 % (plane) and 1-3 % (articulated hand); see the logged controls.
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
