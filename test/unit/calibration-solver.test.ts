@@ -144,7 +144,7 @@ describe('syntheticCalibrationSet (world landmarks)', () => {
 
 describe('solveIntrinsics on real MediaPipe output (test/fixtures/calibration-mediapipe-views.json)', () => {
   // HandLandmarker (tasks-vision 1.2.3, full model) on 24 rendered views of the rigged hand, dumped from
-  // test/browser/calibration-e2e.test.js. Its world landmarks' orientation is off by 15-22 deg per axis
+  // test/browser/calibration-e2e.acceptance.js. Its world landmarks' orientation is off by 15-22 deg per axis
   // (systematically too little tilt): the 5 deg rotation prior must be detected as wrong and dropped.
   const fixture = JSON.parse(readFileSync(new URL('../fixtures/calibration-mediapipe-views.json', import.meta.url), 'utf8')) as {
     name: string;

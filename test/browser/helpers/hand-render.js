@@ -1,4 +1,4 @@
-// Rendering helpers for the calibration end-to-end test (test/browser/calibration-e2e.test.js): a three.js
+// Rendering helpers for the calibration end-to-end test (test/browser/calibration-e2e.acceptance.js): a three.js
 // camera whose projection is a known OpenCV K, a blurred room-like backdrop, soft lights, the rigged WebXR
 // generic hand (../shared/media/hand3d) posed by forward kinematics, and a real hand photo as a textured
 // plane. Everything renders through SwiftShader WebGL in headless Chromium and is read back as ImageData.
