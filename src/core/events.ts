@@ -22,7 +22,10 @@ export interface TryOnSizeChangeDetail {
 
 export interface TryOnTrackingChangeDetail {
   state: TrackingState;
-  /** Why a face was rejected, when it was: `too-small`, `hand-overlap`, `implausible-shape`. */
+  /**
+   * Why a detection was not used, when it was not: `too-small`, `hand-overlap`, `implausible-shape`, or
+   * `unconfirmed` (a new face is shown once it persists for three consecutive frames).
+   */
   reason?: string;
 }
 

@@ -48,6 +48,9 @@ interface Mounted {
   abort: AbortController;
 }
 
+/** Consecutive tracked frames before a newly found face is shown. */
+export const FACE_CONFIRM_FRAMES = 3;
+
 const toPoints = (a: Float32Array): Vec2[] => {
   const out: Vec2[] = [];
   for (let i = 0; i < a.length; i += 3) out.push({ x: a[i]!, y: a[i + 1]! });
@@ -63,6 +66,8 @@ export class Session {
   private readonly face = new FaceStateBuilder();
   private readonly occluder = createHeadOccluder();
   private trackingState: TrackingState = 'idle';
+  /** Consecutive frames with a gated face: a face must persist before it is shown (see process()). */
+  private faceStreak = 0;
   private running = false;
   private frameHandle = 0;
   private inFlight = false;
@@ -289,7 +294,14 @@ export class Session {
         reason = verdict.reason;
       }
     }
-    if (!face) this.face.lost();
+    // A new face must be seen on FACE_CONFIRM_FRAMES consecutive frames before items use it. The false
+    // "faces" the landmarker reports on a raised hand come and go from frame to frame; real faces persist.
+    this.faceStreak = face ? this.faceStreak + 1 : 0;
+    if (face && this.trackingState !== 'tracking' && this.faceStreak < FACE_CONFIRM_FRAMES) {
+      face = null;
+      reason = 'unconfirmed';
+    }
+    if (!face && this.faceStreak === 0) this.face.lost();
     const frame: FrameState = {
       time: result.timestamp,
       intrinsics,

@@ -79,6 +79,8 @@ describe('<tryon-viewer>', function () {
       try {
         await viewer.mount(GLASSES);
         await waitFor(viewer, 'tryon-fit');
+        // The stage draws on the next animation frame.
+        await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
         const state = viewer.frameState;
         const [a, b] = [state.face.landmarks[468], state.face.landmarks[473]];
         // Where the eyes are on screen: object-fit contain, mirrored or not (image pixels -> CSS pixels).
@@ -189,6 +191,20 @@ describe('<tryon-viewer>', function () {
       assert(!glassesGroup(viewer).visible, 'no face: glasses hidden');
       const hint = viewer.shadowRoot.querySelector('[part="hint"]');
       assertEqual(getComputedStyle(hint).display, 'block', 'the hint asks the shopper to look at the camera');
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('ignores the false face the landmarker reports on a raised hand', async () => {
+    const viewer = makeViewer({ src: '/assets/media/hands/hand_raised_inner_wrist_videoframe.jpg' });
+    const states = [];
+    viewer.addEventListener('tryon-tracking-change', (e) => states.push(e.detail.state));
+    try {
+      await viewer.mount(GLASSES);
+      await new Promise((r) => setTimeout(r, 6000));
+      assert(!states.includes('tracking'), `never tracking: ${states.join(', ')}`);
+      assert(!glassesGroup(viewer).visible, 'no glasses on the hand');
     } finally {
       viewer.remove();
     }
