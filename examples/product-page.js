@@ -1,6 +1,6 @@
 // Product page: mounts the product in <tryon-viewer>, shows the live fit, and falls back to sample photos
 // when there is no camera. Uses only the SDK's public element API and events.
-import { findProduct, formatPrice, samplePhotos, sizeCode } from './products.js';
+import { findProduct, formatPrice, sampleClips, samplePhotos, sizeCode } from './products.js';
 
 const $ = (id) => document.getElementById(id);
 const product = findProduct(new URLSearchParams(location.search).get('id') ?? '');
@@ -157,7 +157,7 @@ function init(p) {
   });
   viewer.addEventListener('tryon-ready', (e) => {
     showIntrinsics(e.detail.intrinsicsSource, viewer.activeIntrinsics);
-    $('st-source').textContent = e.detail.source === 'camera' ? `camera (${e.detail.width}×${e.detail.height})` : `sample photo (${e.detail.width}×${e.detail.height})`;
+    $('st-source').textContent = e.detail.source === 'camera' ? `camera (${e.detail.width}×${e.detail.height})` : `sample ${e.detail.source === 'video' ? 'clip' : 'photo'} (${e.detail.width}×${e.detail.height})`;
     $('error-box').hidden = true;
   });
 
@@ -374,16 +374,18 @@ function init(p) {
 
   // ---- the sample strip ------------------------------------------------------------------------------
   const list = $('sample-list');
-  for (const photo of samplePhotos) {
+  for (const photo of [...samplePhotos, ...sampleClips]) {
     const li = document.createElement('li');
     const b = document.createElement('button');
     b.type = 'button';
     b.dataset.url = photo.url;
     b.setAttribute('aria-pressed', 'false');
-    b.setAttribute('aria-label', `Try on a sample photo: ${photo.label} (${photo.licence})`);
+    b.setAttribute('aria-label', `Try on a sample ${photo.clip ? 'clip' : 'photo'}: ${photo.label} (${photo.licence})`);
     b.title = `${photo.label} · ${photo.licence}`;
-    const img = Object.assign(document.createElement('img'), { src: photo.url, alt: '', loading: 'lazy', decoding: 'async' });
-    b.append(img);
+    const thumb = photo.clip
+      ? Object.assign(document.createElement('video'), { src: `${photo.url}#t=1`, muted: true, preload: 'metadata', playsInline: true })
+      : Object.assign(document.createElement('img'), { src: photo.url, alt: '', loading: 'lazy', decoding: 'async' });
+    b.append(thumb);
     b.addEventListener('click', () => startPhoto(photo));
     li.append(b);
     list.append(li);

@@ -97,6 +97,11 @@ export const samplePhotos = [
   { file: 'face_dim_darkbg_videoframe.jpg', label: 'Dim room, dark background', licence: 'Apache-2.0' },
 ].map((p) => ({ ...p, url: `/assets/media/faces/${p.file}` }));
 
+/** A sample clip for photo mode (plays in a <video>; the viewer tracks every frame). */
+export const sampleClips = [
+  { file: 'mediapipe-samples_gesture_recognizer_test_video.mp4', label: 'Clip: face in a dim room', licence: 'Apache-2.0' },
+].map((c) => ({ ...c, url: `/assets/media/video/src/${c.file}`, clip: true }));
+
 export function findProduct(id) {
   return products.find((p) => p.id === id) ?? null;
 }

@@ -686,6 +686,8 @@ export class TryOnViewer extends ElementBase {
     if (!size || !this.currentSource) return;
     this.readyEmitted = true;
     this.relayout();
+    // The source's size is known now: say which intrinsics and scale are in force for it.
+    this.emitCalibrationChange();
     this.emit('tryon-ready', { width: size.width, height: size.height, source: this.currentSource.kind, intrinsicsSource: this.resolveIntrinsics(size.width, size.height).source });
   }
 
