@@ -417,6 +417,20 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     const contourSets: number[][] = [];
     // Several Canny thresholds: a card edge against a similar background (a bright window, light
     // hair) is weak, and one weak side opens the contour.
+    /** Keeps the contours of `binary` whose area could be the card's (a little slack either way). */
+    const collectContours = (binary: unknown, mode: number) => {
+      cv.findContours(binary, contours, hierarchy, mode, cv.CHAIN_APPROX_SIMPLE);
+      const n = contours.size();
+      for (let i = 0; i < n; i++) {
+        const c = contours.get(i);
+        try {
+          const area = Math.abs(cv.contourArea(c));
+          if (area >= minArea * 0.7 && area <= maxArea * 1.3) contourSets.push(Array.from(c.data32S as Int32Array));
+        } finally {
+          c.delete();
+        }
+      }
+    };
     const lo = options.cannyLow ?? 30;
     const hi = options.cannyHigh ?? 90;
     const blurred3 = keep(new cv.Mat());
@@ -433,17 +447,7 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     for (const [src, f, dil] of passes) {
       cv.Canny(src, edges, lo * f, hi * f, 3, true);
       if (dil) cv.dilate(edges, edges, kernel);
-      cv.findContours(edges, contours, hierarchy, cv.RETR_LIST, cv.CHAIN_APPROX_SIMPLE);
-      const n = contours.size();
-      for (let i = 0; i < n; i++) {
-        const c = contours.get(i);
-        try {
-          const area = Math.abs(cv.contourArea(c));
-          if (area >= minArea * 0.7 && area <= maxArea * 1.3) contourSets.push(Array.from(c.data32S as Int32Array));
-        } finally {
-          c.delete();
-        }
-      }
+      collectContours(edges, cv.RETR_LIST);
     }
 
     // Bright-blob passes: the card's light face against a darker surround (Otsu and two higher levels),
@@ -453,17 +457,7 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     for (const level of [otsu, otsu + (255 - otsu) / 3, otsu + (2 * (255 - otsu)) / 3]) {
       cv.threshold(blurred, bin, level, 255, cv.THRESH_BINARY);
       cv.morphologyEx(bin, bin, cv.MORPH_OPEN, kernel);
-      cv.findContours(bin, contours, hierarchy, cv.RETR_EXTERNAL, cv.CHAIN_APPROX_SIMPLE);
-      const n = contours.size();
-      for (let i = 0; i < n; i++) {
-        const c = contours.get(i);
-        try {
-          const area = Math.abs(cv.contourArea(c));
-          if (area >= minArea * 0.7 && area <= maxArea * 1.3) contourSets.push(Array.from(c.data32S as Int32Array));
-        } finally {
-          c.delete();
-        }
-      }
+      collectContours(bin, cv.RETR_EXTERNAL);
     }
 
     // Lightly smoothed float copy for the sub-pixel step (sigma 1 px).

@@ -14,6 +14,7 @@
  * y along the short side (towards BL), z = x cross y, pointing away from the camera for a card that faces
  * it. Camera coordinates: OpenCV (x right, y down, z forward), millimetres.
  */
+import { rodrigues } from './linalg.js';
 import { TryOnError } from '../core/errors.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
 
@@ -162,21 +163,6 @@ function nearestRotation(m: M3): M3 {
   return x;
 }
 
-/** Rotation matrix of the rotation vector w (Rodrigues). */
-function expSO3(w: readonly number[]): M3 {
-  const th = Math.hypot(w[0]!, w[1]!, w[2]!);
-  if (th < 1e-12) return [1, -w[2]!, w[1]!, w[2]!, 1, -w[0]!, -w[1]!, w[0]!, 1];
-  const [x, y, z] = [w[0]! / th, w[1]! / th, w[2]! / th];
-  const c = Math.cos(th);
-  const s = Math.sin(th);
-  const C = 1 - c;
-  return [
-    c + x * x * C, x * y * C - z * s, x * z * C + y * s,
-    y * x * C + z * s, c + y * y * C, y * z * C - x * s,
-    z * x * C - y * s, z * y * C + x * s, c + z * z * C,
-  ];
-}
-
 // ---------------------------------------------------------------------------------------------------
 // Camera model
 
@@ -273,7 +259,7 @@ function jacobian(K: Intrinsics, model: [number, number][], px: Vec2[], R: M3, t
       if (k < 3) {
         const w = [0, 0, 0];
         w[k] = s * hstep;
-        return residuals(K, model, px, mul3(expSO3(w), R), t);
+        return residuals(K, model, px, mul3(rodrigues(w), R), t);
       }
       const tt = t.slice();
       tt[k - 3]! += s * hstep;
@@ -320,7 +306,7 @@ function solvePose(K: Intrinsics, model: [number, number][], px: Vec2[]): Solved
       const A = JtJ.map((row, a) => row.map((v, b) => (a === b ? v * (1 + lambda) + 1e-12 : v)));
       const d = solveLinear(A, Jtr.map((v) => -v));
       if (!d) break;
-      const R2 = mul3(expSO3([d[0]!, d[1]!, d[2]!]), R);
+      const R2 = mul3(rodrigues([d[0]!, d[1]!, d[2]!]), R);
       const t2 = [t[0]! + d[3]!, t[1]! + d[4]!, t[2]! + d[5]!];
       const r2n = residuals(K, model, px, R2, t2);
       const c2 = r2n.reduce((a, v) => a + v * v, 0);

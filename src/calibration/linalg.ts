@@ -4,6 +4,8 @@
  * Nothing here allocates more than O(n^2); everything is deterministic.
  */
 
+import { rodriguesXYZ } from '../math/rotation.js';
+
 export type Mat3 = number[]; // row-major 3x3
 export type V3 = [number, number, number];
 
@@ -120,24 +122,9 @@ export function mat3Apply(r: Mat3, p: ArrayLike<number>, o = 0): V3 {
   return [r[0]! * x + r[1]! * y + r[2]! * z, r[3]! * x + r[4]! * y + r[5]! * z, r[6]! * x + r[7]! * y + r[8]! * z];
 }
 
-/** Rotation matrix of a Rodrigues (axis * angle) vector. */
+/** Rotation matrix of a Rodrigues vector (see math/rotation.ts). */
 export function rodrigues(w: ArrayLike<number>): Mat3 {
-  const wx = w[0]!;
-  const wy = w[1]!;
-  const wz = w[2]!;
-  const th = Math.hypot(wx, wy, wz);
-  if (th < 1e-12) return [1, -wz, wy, wz, 1, -wx, -wy, wx, 1];
-  const kx = wx / th;
-  const ky = wy / th;
-  const kz = wz / th;
-  const c = Math.cos(th);
-  const s = Math.sin(th);
-  const v = 1 - c;
-  return [
-    c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s,
-    ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s,
-    kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v,
-  ];
+  return rodriguesXYZ(w[0]!, w[1]!, w[2]!);
 }
 
 /** Rodrigues vector of a rotation matrix. */

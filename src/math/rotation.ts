@@ -29,11 +29,16 @@ export function applyMat3(m: Mat3, v: Vec3): Vec3 {
 
 /** Rotation matrix from an axis-angle vector (Rodrigues' formula). */
 export function rodrigues(w: Vec3): Mat3 {
-  const theta = Math.hypot(w.x, w.y, w.z);
-  if (theta < 1e-12) return [1, -w.z, w.y, w.z, 1, -w.x, -w.y, w.x, 1];
-  const kx = w.x / theta;
-  const ky = w.y / theta;
-  const kz = w.z / theta;
+  return rodriguesXYZ(w.x, w.y, w.z);
+}
+
+/** Rodrigues' formula on the three components (no allocation of a vector: used in solver loops). */
+export function rodriguesXYZ(wx: number, wy: number, wz: number): Mat3 {
+  const theta = Math.hypot(wx, wy, wz);
+  if (theta < 1e-12) return [1, -wz, wy, wz, 1, -wx, -wy, wx, 1];
+  const kx = wx / theta;
+  const ky = wy / theta;
+  const kz = wz / theta;
   const c = Math.cos(theta);
   const s = Math.sin(theta);
   const v = 1 - c;

@@ -3,6 +3,7 @@
 // then become the scale in force ('card').
 import * as THREE from 'three';
 import '/dist/define.js';
+import { waitForEvent } from './helpers/events.js';
 import { assert, assertEqual } from './helpers/assert.js';
 import { IRIS_MM, cameraFromK, cardMesh, photoMesh, render, rotation } from './helpers/card-scene.js';
 import { loadImage, toImageData } from './helpers/images.js';
@@ -43,17 +44,6 @@ async function cardOnFace() {
   return URL.createObjectURL(blob);
 }
 
-function waitFor(target, name, predicate = () => true, timeout = 60000) {
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`no ${name} within ${timeout} ms`)), timeout);
-    target.addEventListener(name, function handler(e) {
-      if (!predicate(e)) return;
-      clearTimeout(timer);
-      target.removeEventListener(name, handler);
-      resolve(e);
-    });
-  });
-}
 
 describe('viewer.measureCardScale()', function () {
   this.timeout(180000);
@@ -72,7 +62,7 @@ describe('viewer.measureCardScale()', function () {
     try {
       viewer.src = url;
       await viewer.mount(GLASSES);
-      await waitFor(viewer, 'tryon-fit');
+      await waitForEvent(viewer, 'tryon-fit');
       // 1. Detected and confirmed automatically.
       const auto = await viewer.measureCardScale({ autoConfirm: true });
       console.log(`card: confidence ${auto.detectionConfidence.toFixed(2)}, card at ${auto.cardDistanceMm.toFixed(1)} mm (true 450), iris ${auto.irisDiameterMm.toFixed(2)} mm (photo sized to ${IRIS_MM}), PD ${auto.pupillaryDistanceMm.toFixed(1)} mm`);
@@ -80,7 +70,7 @@ describe('viewer.measureCardScale()', function () {
       assert(Math.abs(auto.cardDistanceMm / 450 - 1) < 0.03, `card distance ${auto.cardDistanceMm}`);
       assert(Math.abs(auto.irisDiameterMm / IRIS_MM - 1) < 0.1, `iris ${auto.irisDiameterMm} mm`);
       assertEqual(viewer.calibration.faceScale.source, 'card');
-      const fit = await waitFor(viewer, 'tryon-fit', (e) => e.detail.scaleSource === 'card');
+      const fit = await waitForEvent(viewer, 'tryon-fit', (e) => e.detail.scaleSource === 'card');
       assert(fit.detail.pupillaryDistance > 50 && fit.detail.pupillaryDistance < 75, 'fit uses the card scale');
 
       // 2. The corner editor: drag one corner 30 px, confirm; the result says it was adjusted.

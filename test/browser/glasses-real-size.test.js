@@ -6,6 +6,7 @@
 // plane, so a W mm frame spans fx * W / (d - 12) source pixels.
 import * as THREE from 'three';
 import '/dist/define.js';
+import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
 import { createFaceLandmarker } from './helpers/mediapipe.js';
@@ -81,17 +82,6 @@ async function renderScene(img, photo, distanceMm) {
   return URL.createObjectURL(blob);
 }
 
-function once(target, name, predicate = () => true, timeout = 90000) {
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`no ${name} within ${timeout} ms`)), timeout);
-    target.addEventListener(name, function handler(e) {
-      if (!predicate(e)) return;
-      clearTimeout(timer);
-      target.removeEventListener(name, handler);
-      resolve(e);
-    });
-  });
-}
 
 /** Waits until the still image's frames have been tracked (the scale median settles over them). */
 async function settle(viewer, frames = 15) {
@@ -171,7 +161,7 @@ describe('glasses at true size (real photo, real MediaPipe, real WebGL)', functi
       viewer.intrinsics = K;
       document.body.append(viewer);
       try {
-        const ready = once(viewer, 'tryon-ready');
+        const ready = waitForEvent(viewer, 'tryon-ready');
         viewer.src = url;
         await viewer.mount(spec(140));
         await ready;
@@ -179,7 +169,7 @@ describe('glasses at true size (real photo, real MediaPipe, real WebGL)', functi
         const predicted140 = (K.fx * 140) / (distance - VERTEX_MM);
         const cam140 = projectedWidth(viewer);
         const pix140 = pixelWidth(viewer);
-        const changed = once(viewer, 'tryon-size-change');
+        const changed = waitForEvent(viewer, 'tryon-size-change');
         await viewer.setSize('130');
         const change = (await changed).detail;
         assert(change.from === '140' && change.to === '130', `size-change detail ${JSON.stringify(change)}`);

@@ -1,5 +1,6 @@
 // <tryon-viewer> in a real browser: the live (fake) camera, photo mode, and every bad input the issue lists.
 import '/dist/define.js';
+import { waitForEvent } from './helpers/events.js';
 import { assert, assertEqual } from './helpers/assert.js';
 
 const FACE = '/assets/media/faces/face_frontal_earrings_facepaint_cc0.png';
@@ -23,17 +24,6 @@ function makeViewer(attrs = {}) {
   return viewer;
 }
 
-function waitFor(target, name, predicate = () => true, timeout = 60000) {
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`no ${name} within ${timeout} ms`)), timeout);
-    target.addEventListener(name, function handler(e) {
-      if (!predicate(e)) return;
-      clearTimeout(timer);
-      target.removeEventListener(name, handler);
-      resolve(e);
-    });
-  });
-}
 
 async function rejection(promise) {
   try {
@@ -52,8 +42,8 @@ describe('<tryon-viewer>', function () {
   it('tracks the live (fake) camera, mirrors the selfie view and stops the camera when removed', async () => {
     const viewer = makeViewer();
     try {
-      const ready = waitFor(viewer, 'tryon-ready');
-      const tracking = waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'tracking');
+      const ready = waitForEvent(viewer, 'tryon-ready');
+      const tracking = waitForEvent(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'tracking');
       await viewer.mount(GLASSES);
       const detail = (await ready).detail;
       assertEqual(detail.source, 'camera');
@@ -61,7 +51,7 @@ describe('<tryon-viewer>', function () {
       await tracking;
       assertEqual(viewer.getAttribute('tracking'), 'tracking');
       assert(viewer.hasAttribute('mirrored'), 'the user-facing camera is mirrored');
-      const fit = await waitFor(viewer, 'tryon-fit');
+      const fit = await waitForEvent(viewer, 'tryon-fit');
       assert(fit.detail.pupillaryDistance > 45 && fit.detail.pupillaryDistance < 80, `PD ${fit.detail.pupillaryDistance}`);
       assert(glassesGroup(viewer).visible, 'glasses are shown on the tracked face');
     } finally {
@@ -78,7 +68,7 @@ describe('<tryon-viewer>', function () {
       const viewer = makeViewer({ src: FACE, mirror, fit: 'contain' });
       try {
         await viewer.mount(GLASSES);
-        await waitFor(viewer, 'tryon-fit');
+        await waitForEvent(viewer, 'tryon-fit');
         // The stage draws on the next animation frame.
         await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
         const state = viewer.frameState;
@@ -128,7 +118,7 @@ describe('<tryon-viewer>', function () {
         [null, ''],
       ];
       for (const [spec, path] of cases) {
-        const event = waitFor(viewer, 'tryon-error');
+        const event = waitForEvent(viewer, 'tryon-error');
         const error = await rejection(viewer.mount(spec));
         assertEqual(error.code, 'invalid-spec', `code for ${path}`);
         assertEqual(error.path, path, 'JSON path');
@@ -163,14 +153,14 @@ describe('<tryon-viewer>', function () {
     navigator.mediaDevices.getUserMedia = () => Promise.reject(new DOMException('Permission denied', 'NotAllowedError'));
     const viewer = makeViewer();
     try {
-      const denied = waitFor(viewer, 'tryon-error', (e) => e.detail.code === 'camera-denied');
+      const denied = waitForEvent(viewer, 'tryon-error', (e) => e.detail.code === 'camera-denied');
       await viewer.mount(GLASSES);
       await denied;
       assertEqual(viewer.status, 'camera-denied');
       const overlay = viewer.shadowRoot.querySelector('[part="permission"]');
       assertEqual(getComputedStyle(overlay).display, 'flex', 'permission overlay visible');
       assert(overlay.querySelector('button'), 'offers photo mode');
-      const tracking = waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'tracking');
+      const tracking = waitForEvent(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'tracking');
       viewer.src = FACE;
       await tracking;
       assertEqual(viewer.status, 'running');
@@ -184,7 +174,7 @@ describe('<tryon-viewer>', function () {
   it('hides the item and reports tracking when there is no face', async () => {
     const viewer = makeViewer({ src: NO_FACE });
     try {
-      const searching = waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'searching');
+      const searching = waitForEvent(viewer, 'tryon-tracking-change', (e) => e.detail.state === 'searching');
       await viewer.mount(GLASSES);
       await searching;
       await new Promise((r) => setTimeout(r, 1500));
@@ -216,11 +206,11 @@ describe('<tryon-viewer>', function () {
       await viewer.mount(GLASSES);
       const gl = viewer.stage.renderer.getContext();
       const ext = gl.getExtension('WEBGL_lose_context');
-      const lost = waitFor(viewer, 'tryon-error', (e) => e.detail.code === 'webgl-unavailable');
+      const lost = waitForEvent(viewer, 'tryon-error', (e) => e.detail.code === 'webgl-unavailable');
       ext.loseContext();
       await lost;
       viewer.src = NO_FACE;
-      await waitFor(viewer, 'tryon-tracking-change', (e) => e.detail.state !== 'tracking');
+      await waitForEvent(viewer, 'tryon-tracking-change', (e) => e.detail.state !== 'tracking');
       ext.restoreContext();
       await new Promise((r) => setTimeout(r, 500));
       assert(!viewer.stage.isContextLost, 'context restored');
