@@ -14,7 +14,7 @@ import type { FrameState, IntrinsicsSource, ScaleInfo } from '../core/frame-stat
 import { assetUrls, resolveProductAsset } from '../core/assets.js';
 import { Session } from '../core/session.js';
 import { isValidIntrinsics, priorIntrinsics, rescaleIntrinsics } from '../math/camera.js';
-import type { ObjectFit } from '../math/projection.js';
+import type { ObjectFit, ViewLayout } from '../math/projection.js';
 import type { Intrinsics } from '../math/types.js';
 import type { ProductBase, SizeOption } from '../items/contract.js';
 import { Stage } from '../render/stage.js';
@@ -402,10 +402,7 @@ export class TryOnViewer extends ElementBase {
             this.frameListeners.add(listener);
             return () => this.frameListeners.delete(listener);
           },
-          layout: () => {
-            const rect = this.getBoundingClientRect();
-            return { width: rect.width, height: rect.height, fit: this.fit, mirror: this.mirrored() };
-          },
+          layout: () => this.viewLayout(),
         },
         options,
       );
@@ -450,10 +447,7 @@ export class TryOnViewer extends ElementBase {
             ctx.drawImage(source, 0, 0, size.width, size.height);
             return { image: ctx.getImageData(0, 0, size.width, size.height), frame };
           },
-          layout: () => {
-            const rect = this.getBoundingClientRect();
-            return { width: rect.width, height: rect.height, fit: this.fit, mirror: this.mirrored() };
-          },
+          layout: () => this.viewLayout(),
           openCVUrl: assetUrls(this.assetBase, document.baseURI, import.meta.url).opencv,
         },
         options,
@@ -635,6 +629,12 @@ export class TryOnViewer extends ElementBase {
     return { irisDiameterMm: DEFAULT_IRIS_DIAMETER_MM, info: { source: 'iris', expectedError: IRIS_DIAMETER_SD_MM / DEFAULT_IRIS_DIAMETER_MM } };
   }
 
+  /** The element as the stage and the overlays see it. */
+  private viewLayout(): ViewLayout {
+    const rect = this.getBoundingClientRect();
+    return { width: rect.width, height: rect.height, fit: this.fit, mirror: this.mirrored() };
+  }
+
   private mirrored(): boolean {
     const m = this.mirror;
     if (m === 'auto') return this.getAttribute('source') === 'camera' && this.facing === 'user';
@@ -645,13 +645,12 @@ export class TryOnViewer extends ElementBase {
     const stage = this.stageInstance;
     const size = this.currentSource?.size();
     if (!stage || !size) return;
-    const rect = this.getBoundingClientRect();
-    if (rect.width === 0 || rect.height === 0) return;
-    const mirror = this.mirrored();
-    this.toggleAttribute('mirrored', mirror);
+    const layout = this.viewLayout();
+    if (layout.width === 0 || layout.height === 0) return;
+    this.toggleAttribute('mirrored', layout.mirror);
     this.style.setProperty('--tryon-object-fit', this.fit);
     const { intrinsics } = this.resolveIntrinsics(size.width, size.height);
-    stage.configure(intrinsics, { width: rect.width, height: rect.height, fit: this.fit, mirror }, globalThis.devicePixelRatio || 1);
+    stage.configure(intrinsics, layout, globalThis.devicePixelRatio || 1);
     stage.render();
   }
 
