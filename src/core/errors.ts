@@ -5,8 +5,6 @@
 export type TryOnErrorCode =
   /** A product spec failed validation; `path` names the offending JSON path. */
   | 'invalid-spec'
-  /** The product's `type` has no registered item plugin. */
-  | 'unknown-item-type'
   /** The shopper or the browser refused camera access. */
   | 'camera-denied'
   /** No camera exists, or it is in use by another application. */

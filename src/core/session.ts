@@ -18,7 +18,6 @@ import { FaceStateBuilder } from '../tracking/face-state.js';
 import { gateFace, type FaceGateOptions } from '../tracking/face-gate.js';
 import type { TrackerResult } from '../tracking/protocol.js';
 import { TrackerClient, type TrackerClientOptions } from '../tracking/tracker-client.js';
-import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../tracking/canonical-face.js';
 
 /** A source of camera frames (the viewer implements it over a <video> or <img>). */
 export interface FrameSource {
@@ -361,11 +360,6 @@ export class Session {
       this.lastFitAt = frame.time;
       this.hooks.onFit({ ...update.fit, productId: m.product.id, sizeId: m.sizeId, scaleSource: frame.scale.source });
     }
-  }
-
-  /** Expected relative error of iris-based scale. */
-  static irisScaleError(): number {
-    return IRIS_DIAMETER_SD_MM / DEFAULT_IRIS_DIAMETER_MM;
   }
 
   dispose(): void {
