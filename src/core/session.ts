@@ -8,7 +8,7 @@ import { TryOnError, toTryOnError } from './errors.js';
 import type { TryOnFitDetail, TrackingState } from './events.js';
 import type { FaceState, FrameState, HandState, IntrinsicsSource, ScaleInfo, TrackerKind } from './frame-state.js';
 import type { Intrinsics, Vec2 } from '../math/types.js';
-import type { ItemInstance, ItemPlugin, ProductBase, SizeOption } from '../items/contract.js';
+import type { FitReport, ItemInstance, ItemPlugin, ProductBase, SizeOption } from '../items/contract.js';
 import { loadItemPlugin } from '../items/registry.js';
 import { object } from '../items/spec-validation.js';
 import { poseToMatrix } from '../items/pose.js';
@@ -46,6 +46,9 @@ interface Mounted {
   sizeId: string;
   abort: AbortController;
 }
+
+/** Frames over which fit measurements are medians. */
+const FIT_WINDOW = 15;
 
 /** Consecutive tracked frames before a newly found face is shown. */
 export const FACE_CONFIRM_FRAMES = 3;
@@ -179,6 +182,7 @@ export class Session {
     instance.group.visible = false;
     this.stage.root.add(instance.group);
     this.mounted = { plugin, product, instance, sizeId, abort };
+    this.fitHistory.clear();
     if (this.lastFrame) this.applyItem(this.lastFrame);
     this.start();
   }
@@ -193,6 +197,7 @@ export class Session {
     await m.instance.setSize(sizeId);
     m.sizeId = sizeId;
     this.lastFitAt = 0;
+    this.fitHistory.clear();
     if (this.lastFrame) this.applyItem(this.lastFrame);
     return { from, to: sizeId, productId: m.product.id };
   }
@@ -300,7 +305,10 @@ export class Session {
       face = null;
       reason = 'unconfirmed';
     }
-    if (!face && this.faceStreak === 0) this.face.lost();
+    if (!face && this.faceStreak === 0) {
+      this.face.lost();
+      this.fitHistory.clear();
+    }
     const frame: FrameState = {
       time: result.timestamp,
       intrinsics,
@@ -321,6 +329,25 @@ export class Session {
     this.lastSdkMs = performance.now() - started;
     this.hooks.onFrame?.(frame, result);
     return frame;
+  }
+
+  /** Recent values of each numeric fit measure: landmarks jitter by a pixel or two from frame to frame. */
+  private readonly fitHistory = new Map<string, number[]>();
+
+  /** The fit report with every numeric measure replaced by its median over the last FIT_WINDOW frames. */
+  private smoothFit(fit: FitReport): FitReport {
+    const out: FitReport = { ...fit };
+    for (const [key, value] of Object.entries(fit)) {
+      if (typeof value !== 'number' || !Number.isFinite(value)) continue;
+      const history = this.fitHistory.get(key) ?? [];
+      history.push(value);
+      if (history.length > FIT_WINDOW) history.shift();
+      this.fitHistory.set(key, history);
+      const sorted = [...history].sort((a, b) => a - b);
+      const mid = sorted.length >> 1;
+      out[key] = sorted.length % 2 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
+    }
+    return out;
   }
 
   private readonly occluderMatrix = new Matrix4();
@@ -356,9 +383,12 @@ export class Session {
       group.visible = false;
     }
     this.stage.root.updateMatrixWorld(true);
-    if (update.fit && frame.time - this.lastFitAt > 250) {
-      this.lastFitAt = frame.time;
-      this.hooks.onFit({ ...update.fit, productId: m.product.id, sizeId: m.sizeId, scaleSource: frame.scale.source });
+    if (update.fit) {
+      const fit = this.smoothFit(update.fit);
+      if (frame.time - this.lastFitAt > 250) {
+        this.lastFitAt = frame.time;
+        this.hooks.onFit({ ...fit, productId: m.product.id, sizeId: m.sizeId, scaleSource: frame.scale.source });
+      }
     }
   }
 
