@@ -33,7 +33,10 @@ export interface CaptureOptions {
   minShift?: number;
   /** Tilt (deg) from the views' mean orientation that counts as covering a direction (default 12). */
   coverageTiltDeg?: number;
-  /** Most views kept (default 40). */
+  /**
+   * Most views kept (default 120). With 1-3 px landmark noise the focal length's uncertainty falls to about
+   * 1 % only after some 90-120 distinct views (docs/calibration-solver.md).
+   */
   maxViews?: number;
 }
 
@@ -93,7 +96,7 @@ export class CalibrationCapture {
       minTiltChangeDeg: 6,
       minShift: 0.35,
       coverageTiltDeg: 12,
-      maxViews: 40,
+      maxViews: 120,
       ...options,
     };
   }

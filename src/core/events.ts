@@ -56,6 +56,8 @@ export interface TryOnCalibrationChangeDetail {
   /** fxStd / fx, when calibrated. */
   relativeStd?: number;
   scaleSource: ScaleSource;
+  /** Expected relative error of metric lengths from the scale source (one sigma). */
+  scaleExpectedError: number;
 }
 
 export interface TryOnEventMap {

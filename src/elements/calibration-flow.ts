@@ -129,7 +129,8 @@ export async function runCalibrationFlow(host: FlowHost, options: CalibrateOptio
       }
       ui.update(progress, verdict, minViews, target);
       options.onProgress?.(progress);
-      if (!solving && views.length >= minViews && views.length >= solvedAt + 3) {
+      // Re-solve every 3 new views at first, then every 10 % more views (a solve costs ~5 ms per view).
+      if (!solving && views.length >= minViews && views.length >= solvedAt + Math.max(3, Math.round(solvedAt / 10))) {
         solving = true;
         solvedAt = views.length;
         const imageSize = size;

@@ -693,9 +693,10 @@ export class TryOnViewer extends ElementBase {
   private emitCalibrationChange(): void {
     const size = this.currentSource?.size() ?? { width: 640, height: 480 };
     const { intrinsics, source } = this.resolveIntrinsics(size.width, size.height);
+    const scale = this.resolveScale().info;
     const detail: TryOnEventDetail<'tryon-calibration-change'> = {
       intrinsicsSource: source, fx: intrinsics.fx, fy: intrinsics.fy, cx: intrinsics.cx, cy: intrinsics.cy,
-      width: intrinsics.width, height: intrinsics.height, scaleSource: this.resolveScale().info.source,
+      width: intrinsics.width, height: intrinsics.height, scaleSource: scale.source, scaleExpectedError: scale.expectedError,
     };
     const stored = this.profile?.intrinsics;
     if (source === 'calibrated' && stored) {
