@@ -9,6 +9,9 @@
 /** The tasks-vision wasm as MediaPipe's own guides load it, pinned to the bundled version. */
 export const OFFICIAL_WASM_BASE = 'https://cdn.jsdelivr.net/npm/@mediapipe/tasks-vision@1.2.3/wasm';
 
+/** opencv.js as an ES module (the card ruler's detector), pinned to the version the SDK is tested with. */
+export const OFFICIAL_OPENCV_URL = 'https://cdn.jsdelivr.net/npm/@opencvjs/web@5.0.0-release.2/lib/index.js';
+
 export const OFFICIAL_MODEL_URLS = {
   face: 'https://storage.googleapis.com/mediapipe-models/face_landmarker/face_landmarker/float16/1/face_landmarker.task',
   hand: 'https://storage.googleapis.com/mediapipe-models/hand_landmarker/hand_landmarker/float16/1/hand_landmarker.task',
@@ -31,10 +34,10 @@ function resolveUrl(path: string, base: string): string {
 
 /**
  * The URLs for an asset base. Without a base, models come from the official MediaPipe model host, the
- * wasm from the pinned package on jsDelivr, and opencv.js from beside the SDK; production sites should
- * self-host (set `asset-base`).
+ * wasm and opencv.js from their pinned npm packages on jsDelivr; production sites should self-host (set
+ * `asset-base`).
  */
-export function assetUrls(assetBase: string | null, pageUrl: string, sdkUrl: string): AssetUrls {
+export function assetUrls(assetBase: string | null, pageUrl: string): AssetUrls {
   if (assetBase) {
     const base = resolveUrl(assetBase.endsWith('/') ? assetBase : `${assetBase}/`, pageUrl);
     return {
@@ -48,7 +51,7 @@ export function assetUrls(assetBase: string | null, pageUrl: string, sdkUrl: str
     wasmBase: OFFICIAL_WASM_BASE,
     faceModel: OFFICIAL_MODEL_URLS.face,
     handModel: OFFICIAL_MODEL_URLS.hand,
-    opencv: resolveUrl('./opencv/index.js', sdkUrl),
+    opencv: OFFICIAL_OPENCV_URL,
   };
 }
 

@@ -448,7 +448,7 @@ export class TryOnViewer extends ElementBase {
             return { image: ctx.getImageData(0, 0, size.width, size.height), frame };
           },
           layout: () => this.viewLayout(),
-          openCVUrl: assetUrls(this.assetBase, document.baseURI, import.meta.url).opencv,
+          openCVUrl: assetUrls(this.assetBase, document.baseURI).opencv,
         },
         options,
       );
@@ -655,7 +655,7 @@ export class TryOnViewer extends ElementBase {
   }
 
   private trackerOptions() {
-    const urls = assetUrls(this.assetBase, document.baseURI, import.meta.url);
+    const urls = assetUrls(this.assetBase, document.baseURI);
     return {
       workerUrl: this.getAttribute('worker-url') ?? new URL('./tracking-worker.js', import.meta.url).href,
       wasmBase: urls.wasmBase,
