@@ -1,11 +1,10 @@
 // viewer.measureCardScale(): an ID-1 card on the forehead of a rendered face photo (known K) is found,
 // shown with draggable corners, and turned into the shopper's iris diameter and pupillary distance, which
 // then become the scale in force ('card').
-import * as THREE from 'three';
 import '/dist/define.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert, assertEqual } from './helpers/assert.js';
-import { IRIS_MM, cameraFromK, cardMesh, photoMesh, render, rotation } from './helpers/card-scene.js';
+import { IRIS_MM, createCardScene, rotation } from './helpers/card-scene.js';
 import { loadImage, toImageData } from './helpers/images.js';
 import { createFaceLandmarker } from './helpers/mediapipe.js';
 
@@ -25,22 +24,10 @@ async function cardOnFace() {
   const px = (i) => ({ x: lm[i].x * img.naturalWidth, y: lm[i].y * img.naturalHeight });
   const irisPx = (Math.hypot(px(469).x - px(471).x, px(469).y - px(471).y) + Math.hypot(px(474).x - px(476).x, px(474).y - px(476).y)) / 2;
   const irisMid = { x: (px(468).x + px(473).x) / 2, y: (px(468).y + px(473).y) / 2 };
-  const canvas = document.createElement('canvas');
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(1);
-  renderer.setSize(K.width, K.height, false);
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0x303438);
-  const world = new THREE.Group();
-  world.scale.set(1, -1, -1);
-  scene.add(world);
-  const head = new THREE.Group();
-  world.add(head);
-  head.add(cardMesh());
-  head.add(await photoMesh(img, irisPx, irisMid));
-  render(renderer, cameraFromK(K), scene, head, rotation(0, 0, 0), { x: 0, y: -45, z: 450 }, K);
-  const blob = await new Promise((r) => canvas.toBlob(r, 'image/png'));
-  renderer.dispose();
+  const cardScene = await createCardScene(img, irisPx, irisMid, K);
+  cardScene.renderAt(rotation(0, 0, 0), { x: 0, y: -45, z: 450 });
+  const blob = await new Promise((r) => cardScene.canvas.toBlob(r, 'image/png'));
+  cardScene.dispose();
   return URL.createObjectURL(blob);
 }
 

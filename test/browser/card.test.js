@@ -7,11 +7,10 @@
 // original photo once (horizontal pair of points 469/471 and 474/476, both eyes averaged). The head is
 // rigid: the photo plane lies parallel to the card, IRIS_OFFSET_MM (22 mm) behind it, with the iris
 // midpoint 44 mm below the card centre (the canonical face model's layout, see card-scale.ts).
-import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadImage, toImageData } from './helpers/images.js';
 import { createFaceLandmarker } from './helpers/mediapipe.js';
-import { IRIS_MM, apply, cameraFromK, cardMesh, photoMesh, project as projectK, render, rotation } from './helpers/card-scene.js';
+import { IRIS_MM, apply, createCardScene, project as projectK, rotation } from './helpers/card-scene.js';
 import { detectCard } from '/src/calibration/card-detect.ts';
 import {
   ID1_CARD_MM,
@@ -47,20 +46,7 @@ describe('ID-1 card ruler on a rendered face (three.js, SwiftShader)', () => {
     const irisMid = { x: (rEye[0].x + lEye[0].x) / 2, y: (rEye[0].y + lEye[0].y) / 2 };
     console.log(`photo ${img.naturalWidth}x${img.naturalHeight}: iris ${irisPx.toFixed(2)} px wide -> ${(IRIS_MM / irisPx).toFixed(4)} mm per photo pixel`);
 
-    const canvas = document.createElement('canvas');
-    const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-    renderer.setPixelRatio(1);
-    renderer.setSize(W, H, false);
-    const scene = new THREE.Scene();
-    scene.background = new THREE.Color(0x303438);
-    const camera = cameraFromK(K);
-    const world = new THREE.Group(); // OpenCV camera axes (x right, y down, z forward) inside GL's
-    world.scale.set(1, -1, -1);
-    scene.add(world);
-    const head = new THREE.Group();
-    world.add(head);
-    head.add(cardMesh());
-    head.add(await photoMesh(img, irisPx, irisMid));
+    const cardScene = await createCardScene(img, irisPx, irisMid, K);
 
     const w = ID1_CARD_MM.width / 2;
     const h = ID1_CARD_MM.height / 2;
@@ -71,10 +57,10 @@ describe('ID-1 card ruler on a rendered face (three.js, SwiftShader)', () => {
     try {
       for (const p of POSES) {
         const R = rotation(p.pitch, p.yaw, p.roll);
-        const frame = render(renderer, camera, scene, head, R, p.t, K);
+        const frame = cardScene.renderAt(R, p.t);
         const truth = [[-w, -h, 0], [w, -h, 0], [w, h, 0], [-w, h, 0]].map((X) => projectK(K, apply(R, p.t, X)));
         const det = await detectCard(frame, { openCVUrl: OPENCV_URL, intrinsics: K, debug: DEBUG ? (m) => console.log(m) : undefined });
-        if (DEBUG) console.log('FRAME ' + renderer.domElement.toDataURL('image/jpeg', 0.9));
+        if (DEBUG) console.log('FRAME ' + cardScene.canvas.toDataURL('image/jpeg', 0.9));
         assert(det.corners, `pose ${JSON.stringify(p)}: no card found (${det.reason})`);
         const errs = det.corners.map((c, i) => Math.hypot(c.x - truth[i].x, c.y - truth[i].y));
         const pose = cardPoseFromCorners(det.corners, K);
@@ -109,7 +95,7 @@ describe('ID-1 card ruler on a rendered face (three.js, SwiftShader)', () => {
       console.log(lines.join('\n'));
       console.log(`card ruler: max corner error ${maxCorner.toFixed(3)} px, max scale error ${(100 * maxScale).toFixed(3)} %`);
       face.close();
-      renderer.dispose();
+      cardScene.dispose();
     }
     assert(failures.length === 0, failures.join('\n'));
   });

@@ -126,3 +126,29 @@ export function render(renderer, camera, scene, head, R, t, K) {
   return toImageData(renderer.domElement, K.width, K.height);
 }
 
+
+/**
+ * The whole scene: a renderer of K's size, the photo (sized by its iris) with the card on its forehead in a
+ * head group placed in OpenCV camera axes. `renderAt(R, t)` draws the head at that pose and returns ImageData.
+ */
+export async function createCardScene(img, irisPx, irisMid, K) {
+  const canvas = document.createElement('canvas');
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(K.width, K.height, false);
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x303438);
+  const camera = cameraFromK(K);
+  const world = new THREE.Group(); // OpenCV camera axes (x right, y down, z forward) inside GL's
+  world.scale.set(1, -1, -1);
+  scene.add(world);
+  const head = new THREE.Group();
+  world.add(head);
+  head.add(cardMesh());
+  head.add(await photoMesh(img, irisPx, irisMid));
+  return {
+    canvas,
+    renderAt: (R, t) => render(renderer, camera, scene, head, R, t, K),
+    dispose: () => renderer.dispose(),
+  };
+}
