@@ -11,7 +11,8 @@
  * Jacobian. That keeps the system at 1 + 63 + 6V unknowns instead of 1 + 63 + 69V. A Huber loss on the
  * whitened residual handles mislabelled landmarks.
  */
-import { choleskyInPlace, choleskySolveInPlace, mat3Mul, mat3Transpose, rodrigues, rotationToRodrigues, spdInverse, type Mat3, type V3 } from './linalg.js';
+import type { ArticulationGroup } from './articulation.js';
+import { choleskyInPlace, choleskySolveInPlace, mat3Mul, mat3Transpose, rodrigues, rotationToRodrigues, type Mat3, type V3 } from './linalg.js';
 
 export interface BundleState {
   fx: number;
@@ -30,6 +31,8 @@ export interface BundleData {
   shapePrior: Float64Array;
   /** Optional per-view rotation prior (hand frame -> camera), from the tracker's world landmarks. */
   rotationPrior?: Mat3[];
+  /** Articulation groups (joint model, ./articulation.ts); default: every landmark independent. */
+  articulation?: readonly ArticulationGroup[];
 }
 
 export interface BundleOptions {
@@ -39,6 +42,8 @@ export interface BundleOptions {
   shapePriorMm: number;
   /** Articulation std per landmark (21 values), mm. */
   articulationMm: readonly number[];
+  /** Scale of the joint term of the articulation groups (1 = their basis as given). */
+  jointScale?: number;
   /** Huber threshold on the whitened residual norm (in units of its std). */
   huber: number;
   /** Which intrinsics are free. */
@@ -48,6 +53,8 @@ export interface BundleOptions {
   /** Whether the shape is free (else fixed at state.shape). */
   estimateShape: boolean;
   maxIterations: number;
+  /** Compute the intrinsics' covariance at the solution (default true; intermediate solves skip it). */
+  covariance?: boolean;
   /** Std of the rotation prior, degrees; 0 or undefined = no rotation prior. */
   rotationPriorDeg?: number;
   /** Gaussian prior on the principal point when it is estimated (mean and std per axis, px); none = free. */
@@ -102,32 +109,107 @@ function cloneState(s: BundleState): BundleState {
   };
 }
 
-/** Whitening factors per (view, point): l11, l21, l22 of the Cholesky factor of the residual covariance. */
-function computeWhitening(s: BundleState, o: BundleOptions, out: Float64Array): boolean {
+/** The groups of the default model: every landmark alone, no joint term (independent articulation). */
+const SINGLETONS: ArticulationGroup[] = Array.from({ length: N }, (_, i) => ({ points: [i], basis: new Float64Array(0), m: 0 }));
+const groupsOf = (data: BundleData): readonly ArticulationGroup[] => data.articulation ?? SINGLETONS;
+/** Stride of one (view, group) factor in the whitening array: up to 6 x 6. */
+const WS = 36;
+
+/** Pinhole projection of shape point i in view pose (r, t): camera point and the 2x3 Jacobian entries. */
+function camPoint(s: BundleState, r: Mat3, t: V3, i: number, out: Float64Array): boolean {
+  const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
+  const rx = r[0]! * sx + r[1]! * sy + r[2]! * sz;
+  const ry = r[3]! * sx + r[4]! * sy + r[5]! * sz;
+  const rz = r[6]! * sx + r[7]! * sy + r[8]! * sz;
+  const Z = rz + t[2];
+  if (!(Z > 1)) return false;
+  const iz = 1 / Z;
+  const xn = (rx + t[0]) * iz, yn = (ry + t[1]) * iz;
+  out[0] = rx; out[1] = ry; out[2] = rz;
+  out[3] = xn; out[4] = yn; out[5] = iz;
+  // Jp = [[fx/Z, 0, -fx X/Z^2], [0, fy/Z, -fy Y/Z^2]]
+  out[6] = s.fx * iz; out[7] = -s.fx * xn * iz;
+  out[8] = s.fy * iz; out[9] = -s.fy * yn * iz;
+  return true;
+}
+
+/**
+ * Image-space articulation covariance of one group in one view (d x d, d = 2 * points), without the pixel
+ * noise: per point a_i^2 Jp Jp^T (isotropic term) plus G G^T with G = Jp R B (joint term).
+ */
+function groupCovariance(s: BundleState, r: Mat3, t: V3, g: ArticulationGroup, o: BundleOptions, out: Float64Array, cp: Float64Array): boolean {
+  const k = g.points.length;
+  const d = 2 * k;
+  out.fill(0, 0, d * d);
+  const js = o.jointScale ?? 1;
+  const G = g.m ? scratchG : null;
+  for (let p = 0; p < k; p++) {
+    const i = g.points[p]!;
+    if (!camPoint(s, r, t, i, cp)) return false;
+    const j00 = cp[6]!, j02 = cp[7]!, j11 = cp[8]!, j12 = cp[9]!;
+    const a2 = o.articulationMm[i]! * o.articulationMm[i]!;
+    const r0 = 2 * p, r1 = 2 * p + 1;
+    out[r0 * d + r0]! += a2 * (j00 * j00 + j02 * j02);
+    out[r0 * d + r1]! += a2 * j02 * j12;
+    out[r1 * d + r0]! += a2 * j02 * j12;
+    out[r1 * d + r1]! += a2 * (j11 * j11 + j12 * j12);
+    if (!G) continue;
+    for (let c = 0; c < g.m; c++) {
+      const bx = g.basis[(3 * p) * g.m + c]! * js, by = g.basis[(3 * p + 1) * g.m + c]! * js, bz = g.basis[(3 * p + 2) * g.m + c]! * js;
+      const cx = r[0]! * bx + r[1]! * by + r[2]! * bz;
+      const cy = r[3]! * bx + r[4]! * by + r[5]! * bz;
+      const cz = r[6]! * bx + r[7]! * by + r[8]! * bz;
+      G[r0 * g.m + c] = j00 * cx + j02 * cz;
+      G[r1 * g.m + c] = j11 * cy + j12 * cz;
+    }
+  }
+  if (G) {
+    for (let a = 0; a < d; a++)
+      for (let b = 0; b < d; b++) {
+        let sum = 0;
+        for (let c = 0; c < g.m; c++) sum += G[a * g.m + c]! * G[b * g.m + c]!;
+        out[a * d + b]! += sum;
+      }
+  }
+  return true;
+}
+
+/** Variance given to a missing observation (NaN): it is then marginalised out of its group. */
+const MISSING_VAR = 1e10;
+
+/** Adds MISSING_VAR on the diagonal of the points of `g` that view `obs` does not observe. */
+function addMissing(cov: Float64Array, d: number, g: ArticulationGroup, obs: Float64Array): number {
+  let missing = 0;
+  g.points.forEach((i, p) => {
+    if (Number.isNaN(obs[i * 2]!)) {
+      cov[2 * p * d + 2 * p]! += MISSING_VAR;
+      cov[(2 * p + 1) * d + 2 * p + 1]! += MISSING_VAR;
+      missing++;
+    }
+  });
+  return missing;
+}
+
+/** Scratch for groupCovariance's joint term G (at most 6 rows x 4 joints). */
+const scratchG = new Float64Array(6 * 8);
+
+/** Whitening factors per (view, group): the Cholesky factor of s^2 I + the group's articulation covariance. */
+function computeWhitening(s: BundleState, data: BundleData, o: BundleOptions, out: Float64Array): boolean {
   const s2 = o.pixelNoise * o.pixelNoise;
+  const groups = groupsOf(data);
+  const cp = new Float64Array(10);
+  const cov = new Float64Array(WS);
   for (let v = 0; v < s.poses.length; v++) {
     const { r, t } = s.poses[v]!;
-    for (let i = 0; i < N; i++) {
-      const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
-      const X = r[0]! * sx + r[1]! * sy + r[2]! * sz + t[0];
-      const Y = r[3]! * sx + r[4]! * sy + r[5]! * sz + t[1];
-      const Z = r[6]! * sx + r[7]! * sy + r[8]! * sz + t[2];
-      if (!(Z > 1)) return false;
-      const a2 = o.articulationMm[i]! * o.articulationMm[i]!;
-      const iz = 1 / Z;
-      // Jp = [[fx/Z, 0, -fx X/Z^2], [0, fy/Z, -fy Y/Z^2]]
-      const j00 = s.fx * iz, j02 = -s.fx * X * iz * iz;
-      const j11 = s.fy * iz, j12 = -s.fy * Y * iz * iz;
-      const a = s2 + a2 * (j00 * j00 + j02 * j02);
-      const b = a2 * (j02 * j12);
-      const c = s2 + a2 * (j11 * j11 + j12 * j12);
-      const l11 = Math.sqrt(a);
-      const l21 = b / l11;
-      const l22 = Math.sqrt(Math.max(1e-12, c - l21 * l21));
-      const k = (v * N + i) * 3;
-      out[k] = l11;
-      out[k + 1] = l21;
-      out[k + 2] = l22;
+    for (let gi = 0; gi < groups.length; gi++) {
+      const g = groups[gi]!;
+      const d = 2 * g.points.length;
+      if (!groupCovariance(s, r, t, g, o, cov, cp)) return false;
+      for (let a = 0; a < d; a++) cov[a * d + a]! += s2;
+      addMissing(cov, d, g, data.image[v]!);
+      if (!choleskyInPlace(cov, d)) return false;
+      const base = (v * groups.length + gi) * WS;
+      for (let k = 0; k < d * d; k++) out[base + k] = cov[k]!;
     }
   }
   return true;
@@ -150,103 +232,122 @@ interface Normal {
 
 /**
  * Evaluates the robust cost; when `normal` is given, also accumulates J^T J (Huber-weighted) and -J^T e.
- * Returns Infinity when a point falls behind the camera.
+ * Returns Infinity when a point falls behind the camera. Residuals are whitened per articulation group.
  */
 function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layout, wh: Float64Array, normal: Normal | null): number {
   const ng = lay.ng;
   const nI = lay.nI;
+  const groups = groupsOf(data);
   let cost = 0;
   let sumWE2 = 0;
-  const jr0 = new Float64Array(nI + 9);
-  const jr1 = new Float64Array(nI + 9);
-  const gIdx = new Int32Array(nI + 3);
+  const cp = new Float64Array(10);
+  // Group Jacobian: up to 6 rows x (nI + 9 shape + 6 pose) columns, and the residual.
+  const maxCols = nI + 9 + 6;
+  const J = new Float64Array(6 * maxCols);
+  const e = new Float64Array(6);
+  const gIdx = new Int32Array(nI + 9);
+  const hasShape = lay.shapeOffset >= 0;
+  let missing = 0;
   for (let v = 0; v < s.poses.length; v++) {
     const { r, t } = s.poses[v]!;
     const obs = data.image[v]!;
     const V = normal?.V[v];
     const W = normal?.W[v];
     const bv = normal?.bv[v];
-    for (let i = 0; i < N; i++) {
-      const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
-      const rx = r[0]! * sx + r[1]! * sy + r[2]! * sz;
-      const ry = r[3]! * sx + r[4]! * sy + r[5]! * sz;
-      const rz = r[6]! * sx + r[7]! * sy + r[8]! * sz;
-      const X = rx + t[0], Y = ry + t[1], Z = rz + t[2];
-      if (!(Z > 1)) return Infinity;
-      const iz = 1 / Z;
-      const xn = X * iz, yn = Y * iz;
-      const r0 = s.fx * xn + s.cx - obs[i * 2]!;
-      const r1 = s.fy * yn + s.cy - obs[i * 2 + 1]!;
-      const k3 = (v * N + i) * 3;
-      const l11 = wh[k3]!, l21 = wh[k3 + 1]!, l22 = wh[k3 + 2]!;
-      const e0 = r0 / l11;
-      const e1 = (r1 - l21 * e0) / l22;
-      const en = Math.hypot(e0, e1);
-      cost += huberCost(en, o.huber);
-      const w = en <= o.huber ? 1 : o.huber / en;
-      sumWE2 += w * en * en;
-      if (!normal) continue;
-      // Unwhitened Jacobian rows: columns [intr | shape xyz | rot xyz | trans xyz].
-      const j00 = s.fx * iz, j02 = -s.fx * xn * iz;
-      const j11 = s.fy * iz, j12 = -s.fy * yn * iz;
-      let c = 0;
-      for (const name of lay.names) {
-        if (name === 'f') { jr0[c] = xn; jr1[c] = yn; }
-        else if (name === 'fx') { jr0[c] = xn; jr1[c] = 0; }
-        else if (name === 'fy') { jr0[c] = 0; jr1[c] = yn; }
-        else if (name === 'cx') { jr0[c] = 1; jr1[c] = 0; }
-        else { jr0[c] = 0; jr1[c] = 1; }
-        c++;
-      }
-      // d(Xc)/d(shape) = R; row0 = [j00, 0, j02] R, row1 = [0, j11, j12] R.
-      for (let k = 0; k < 3; k++) {
-        jr0[nI + k] = j00 * r[k]! + j02 * r[6 + k]!;
-        jr1[nI + k] = j11 * r[3 + k]! + j12 * r[6 + k]!;
-      }
-      // d(Xc)/d(omega) = -R [S]x = [R S]x ... (R (w x S) = (R w) x (R S)); use -[rS]x R.
-      // -[p]x = [[0, pz, -py], [-pz, 0, px], [py, -px, 0]] with p = R S; then times R.
-      const m00 = 0, m01 = rz, m02 = -ry;
-      const m10 = -rz, m11 = 0, m12 = rx;
-      const m20 = ry, m21 = -rx, m22 = 0;
-      // row vectors a = Jp * (-[p]x)
-      const a00 = j00 * m00 + j02 * m20, a01 = j00 * m01 + j02 * m21, a02 = j00 * m02 + j02 * m22;
-      const a10 = j11 * m10 + j12 * m20, a11 = j11 * m11 + j12 * m21, a12 = j11 * m12 + j12 * m22;
-      for (let k = 0; k < 3; k++) {
-        jr0[nI + 3 + k] = a00 * r[k]! + a01 * r[3 + k]! + a02 * r[6 + k]!;
-        jr1[nI + 3 + k] = a10 * r[k]! + a11 * r[3 + k]! + a12 * r[6 + k]!;
-      }
-      jr0[nI + 6] = j00; jr0[nI + 7] = 0; jr0[nI + 8] = j02;
-      jr1[nI + 6] = 0; jr1[nI + 7] = j11; jr1[nI + 8] = j12;
-      // Whiten the rows and apply the Huber weight (sqrt on both rows).
-      const sw = Math.sqrt(w);
-      const m = nI + 9;
-      for (let q = 0; q < m; q++) {
-        const a = jr0[q]! / l11;
-        jr1[q] = ((jr1[q]! - l21 * a) / l22) * sw;
-        jr0[q] = a * sw;
-      }
-      const we0 = e0 * sw, we1 = e1 * sw;
-      // Global indices of the first nI + 3 columns.
-      for (let q = 0; q < nI; q++) gIdx[q] = q;
-      const hasShape = lay.shapeOffset >= 0;
-      for (let k = 0; k < 3; k++) gIdx[nI + k] = hasShape ? lay.shapeOffset + i * 3 + k : -1;
-      const U = normal.U, bg = normal.bg;
-      for (let p = 0; p < nI + 3; p++) {
-        const gp = gIdx[p]!;
-        if (gp < 0) continue;
-        const ap = jr0[p]!, cp = jr1[p]!;
-        bg[gp]! -= ap * we0 + cp * we1;
-        for (let q = 0; q < nI + 3; q++) {
-          const gq = gIdx[q]!;
-          if (gq < 0) continue;
-          U[gp * ng + gq]! += ap * jr0[q]! + cp * jr1[q]!;
+    for (let gi = 0; gi < groups.length; gi++) {
+      const g = groups[gi]!;
+      const k = g.points.length;
+      const d = 2 * k;
+      const cols = nI + 3 * k + 6;
+      const po = nI + 3 * k; // first pose column
+      if (normal) J.fill(0, 0, d * cols);
+      for (let p = 0; p < k; p++) {
+        const i = g.points[p]!;
+        if (!camPoint(s, r, t, i, cp)) return Infinity;
+        const rx = cp[0]!, ry = cp[1]!, rz = cp[2]!, xn = cp[3]!, yn = cp[4]!;
+        const j00 = cp[6]!, j02 = cp[7]!, j11 = cp[8]!, j12 = cp[9]!;
+        const ox = obs[i * 2]!;
+        if (Number.isNaN(ox)) {
+          // Not observed: no residual, no Jacobian (its rows stay zero).
+          e[2 * p] = 0;
+          e[2 * p + 1] = 0;
+          missing++;
+          continue;
         }
-        for (let q = 0; q < 6; q++) W![q * ng + gp]! += jr0[nI + 3 + q]! * ap + jr1[nI + 3 + q]! * cp;
+        e[2 * p] = s.fx * xn + s.cx - ox;
+        e[2 * p + 1] = s.fy * yn + s.cy - obs[i * 2 + 1]!;
+        if (!normal) continue;
+        const row0 = 2 * p * cols, row1 = (2 * p + 1) * cols;
+        let c = 0;
+        for (const name of lay.names) {
+          if (name === 'f') { J[row0 + c] = xn; J[row1 + c] = yn; }
+          else if (name === 'fx') J[row0 + c] = xn;
+          else if (name === 'fy') J[row1 + c] = yn;
+          else if (name === 'cx') J[row0 + c] = 1;
+          else J[row1 + c] = 1;
+          c++;
+        }
+        // d(Xc)/d(shape_i) = R.
+        for (let q = 0; q < 3; q++) {
+          J[row0 + nI + 3 * p + q] = j00 * r[q]! + j02 * r[6 + q]!;
+          J[row1 + nI + 3 * p + q] = j11 * r[3 + q]! + j12 * r[6 + q]!;
+        }
+        // d(Xc)/d(omega) = -[R S]x R (right-multiplied rotation update).
+        const a00 = j02 * ry, a01 = j00 * rz - j02 * rx, a02 = -j00 * ry;
+        const a10 = -j11 * rz + j12 * ry, a11 = -j12 * rx, a12 = j11 * rx;
+        for (let q = 0; q < 3; q++) {
+          J[row0 + po + q] = a00 * r[q]! + a01 * r[3 + q]! + a02 * r[6 + q]!;
+          J[row1 + po + q] = a10 * r[q]! + a11 * r[3 + q]! + a12 * r[6 + q]!;
+        }
+        J[row0 + po + 3] = j00; J[row0 + po + 5] = j02;
+        J[row1 + po + 4] = j11; J[row1 + po + 5] = j12;
       }
-      for (let p = 0; p < 6; p++) {
-        const ap = jr0[nI + 3 + p]!, cp = jr1[nI + 3 + p]!;
-        bv![p]! -= ap * we0 + cp * we1;
-        for (let q = 0; q < 6; q++) V![p * 6 + q]! += ap * jr0[nI + 3 + q]! + cp * jr1[nI + 3 + q]!;
+      // Whiten: e <- L^-1 e, J <- L^-1 J (forward substitution, row by row).
+      const L0 = (v * groups.length + gi) * WS;
+      for (let a = 0; a < d; a++) {
+        const la = wh[L0 + a * d + a]!;
+        let x = e[a]!;
+        for (let b = 0; b < a; b++) x -= wh[L0 + a * d + b]! * e[b]!;
+        e[a] = x / la;
+        if (!normal) continue;
+        for (let q = 0; q < cols; q++) {
+          let y = J[a * cols + q]!;
+          for (let b = 0; b < a; b++) y -= wh[L0 + a * d + b]! * J[b * cols + q]!;
+          J[a * cols + q] = y / la;
+        }
+      }
+      let en2 = 0;
+      for (let a = 0; a < d; a++) en2 += e[a]! * e[a]!;
+      const en = Math.sqrt(en2);
+      const hk = o.huber * Math.sqrt(k);
+      cost += huberCost(en, hk);
+      const w = en <= hk ? 1 : hk / en;
+      sumWE2 += w * en2;
+      if (!normal) continue;
+      for (let q = 0; q < nI; q++) gIdx[q] = q;
+      for (let p = 0; p < k; p++)
+        for (let q = 0; q < 3; q++) gIdx[nI + 3 * p + q] = hasShape ? lay.shapeOffset + g.points[p]! * 3 + q : -1;
+      const U = normal.U, bg = normal.bg;
+      for (let a = 0; a < d; a++) {
+        const row = a * cols;
+        const we = e[a]! * w;
+        for (let p = 0; p < po; p++) {
+          const gp = gIdx[p]!;
+          if (gp < 0) continue;
+          const jp = J[row + p]! * w;
+          if (jp === 0) continue;
+          bg[gp]! -= J[row + p]! * we;
+          for (let q = 0; q < po; q++) {
+            const gq = gIdx[q]!;
+            if (gq >= 0) U[gp * ng + gq]! += jp * J[row + q]!;
+          }
+          for (let q = 0; q < 6; q++) W![q * ng + gp]! += J[row + po + q]! * jp;
+        }
+        for (let p = 0; p < 6; p++) {
+          const jp = J[row + po + p]! * w;
+          bv![p]! -= J[row + po + p]! * we;
+          for (let q = 0; q < 6; q++) V![p * 6 + q]! += jp * J[row + po + q]!;
+        }
       }
     }
   }
@@ -292,7 +393,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
   if (normal) {
     normal.cost = cost;
     normal.sumWE2 = sumWE2;
-    normal.count = s.poses.length * N * 2;
+    normal.count = (s.poses.length * N - missing) * 2;
   }
   return cost;
 }
@@ -349,6 +450,7 @@ function solveSchur(n: Normal, lay: Layout, lambda: number, reducedOut?: Float64
     const yb = Float64Array.from(n.bv[v]!);
     choleskySolveInPlace(Vd, 6, yb);
     ybs.push(yb);
+    // Only the lower triangle of S is updated: the Cholesky factorisations below read nothing else.
     for (let a = 0; a < ng; a++) {
       for (let p = 0; p < 6; p++) {
         const wpa = W[p * ng + a]!;
@@ -356,7 +458,7 @@ function solveSchur(n: Normal, lay: Layout, lambda: number, reducedOut?: Float64
         rhs[a]! -= wpa * yb[p]!;
         const row = p * ng;
         const base = a * ng;
-        for (let b = 0; b < ng; b++) S[base + b]! -= wpa * Y[row + b]!;
+        for (let b = 0; b <= a; b++) S[base + b]! -= wpa * Y[row + b]!;
       }
     }
   }
@@ -405,9 +507,9 @@ function applyStep(s: BundleState, lay: Layout, step: Float64Array): BundleState
 export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOptions): BundleResult {
   const lay = layout(o);
   const views = initial.poses.length;
-  const wh = new Float64Array(views * N * 3);
+  const wh = new Float64Array(views * groupsOf(data).length * WS);
   let s = cloneState(initial);
-  let ok = computeWhitening(s, o, wh);
+  let ok = computeWhitening(s, data, o, wh);
   const normal = newNormal(lay, views);
   let cost = ok ? evaluate(s, data, o, lay, wh, null) : Infinity;
   let lambda = 1e-3;
@@ -423,7 +525,7 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
       const trial = applyStep(s, lay, step);
       const trialCost = evaluate(trial, data, o, lay, wh, null);
       if (trialCost < cost) {
-        converged = (cost - trialCost) < 1e-6 * cost;
+        converged = (cost - trialCost) < 1e-5 * cost;
         s = trial;
         lambda = Math.max(1e-9, lambda / 4);
         improved = true;
@@ -432,24 +534,30 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
       lambda *= 6;
     }
     if (!improved || converged) break;
-    ok = computeWhitening(s, o, wh);
+    ok = computeWhitening(s, data, o, wh);
     if (!ok) break;
     cost = evaluate(s, data, o, lay, wh, null);
   }
-  // Covariance at the solution (undamped reduced system = marginal information of the globals).
-  resetNormal(normal);
-  cost = evaluate(s, data, o, lay, wh, normal);
+  // Covariance at the solution (undamped reduced system = marginal information of the globals): only the
+  // intrinsics' block of its inverse, and only when asked (intermediate solves skip it).
   let intrinsicsCov: Float64Array | null = null;
-  const nParams = lay.nI + 6 * views; // the shape's 63 unknowns are matched by its 63 prior rows
-  const sigma2 = normal.count > nParams ? normal.sumWE2 / (normal.count - nParams) : 1;
-  if (lay.nI > 0 && Number.isFinite(cost)) {
+  let sigma2 = 1;
+  if (o.covariance === false || lay.nI === 0) {
+    cost = evaluate(s, data, o, lay, wh, null);
+  } else {
+    resetNormal(normal);
+    cost = evaluate(s, data, o, lay, wh, normal);
+    const nParams = lay.nI + 6 * views; // the shape's 63 unknowns are matched by its 63 prior rows
+    sigma2 = normal.count > nParams ? normal.sumWE2 / (normal.count - nParams) : 1;
     const red = new Float64Array(lay.ng * lay.ng);
-    if (solveSchur(normal, lay, 0, red)) {
-      const inv = spdInverse(red, lay.ng);
-      if (inv) {
-        intrinsicsCov = new Float64Array(lay.nI * lay.nI);
-        for (let a = 0; a < lay.nI; a++)
-          for (let b = 0; b < lay.nI; b++) intrinsicsCov[a * lay.nI + b] = inv[a * lay.ng + b]! * sigma2;
+    if (Number.isFinite(cost) && solveSchur(normal, lay, 0, red) && choleskyInPlace(red, lay.ng)) {
+      intrinsicsCov = new Float64Array(lay.nI * lay.nI);
+      const col = new Float64Array(lay.ng);
+      for (let b = 0; b < lay.nI; b++) {
+        col.fill(0);
+        col[b] = 1;
+        choleskySolveInPlace(red, lay.ng, col);
+        for (let a = 0; a < lay.nI; a++) intrinsicsCov[a * lay.nI + b] = col[a]! * sigma2;
       }
     }
   }
@@ -461,23 +569,28 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
 export function reprojection(s: BundleState, data: BundleData): { viewRms: number[]; rms: number } {
   const viewRms: number[] = [];
   let total = 0;
+  let count = 0;
   for (let v = 0; v < s.poses.length; v++) {
     const { r, t } = s.poses[v]!;
     const obs = data.image[v]!;
     let sum = 0;
+    let seen = 0;
     for (let i = 0; i < N; i++) {
       const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
       const X = r[0]! * sx + r[1]! * sy + r[2]! * sz + t[0];
       const Y = r[3]! * sx + r[4]! * sy + r[5]! * sz + t[1];
       const Z = r[6]! * sx + r[7]! * sy + r[8]! * sz + t[2];
+      if (Number.isNaN(obs[i * 2]!)) continue;
       const dx = (s.fx * X) / Z + s.cx - obs[i * 2]!;
       const dy = (s.fy * Y) / Z + s.cy - obs[i * 2 + 1]!;
       sum += dx * dx + dy * dy;
+      seen++;
     }
     total += sum;
-    viewRms.push(Math.sqrt(sum / N));
+    count += seen;
+    viewRms.push(Math.sqrt(sum / Math.max(1, seen)));
   }
-  return { viewRms, rms: Math.sqrt(total / Math.max(1, s.poses.length * N)) };
+  return { viewRms, rms: Math.sqrt(total / Math.max(1, count)) };
 }
 
 /**
@@ -494,35 +607,59 @@ export function estimateNoiseModel(
   freeIntrinsics: number,
 ): { pixelNoise: number; articulationScale: number } {
   const views = s.poses.length;
-  const rr: number[] = []; // per point: r0, r1, A00, A01, A11
+  const groups = groupsOf(data);
+  // Per (view, group): its size d, residual (d) and articulation covariance A (d x d), packed.
+  const items: { d: number; r: Float64Array; A: Float64Array; k: number; gone: number[] }[] = [];
+  const cp = new Float64Array(10);
+  let pts = 0;
   for (let v = 0; v < views; v++) {
     const { r, t } = s.poses[v]!;
     const obs = data.image[v]!;
-    for (let i = 0; i < N; i++) {
-      const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
-      const X = r[0]! * sx + r[1]! * sy + r[2]! * sz + t[0];
-      const Y = r[3]! * sx + r[4]! * sy + r[5]! * sz + t[1];
-      const Z = r[6]! * sx + r[7]! * sy + r[8]! * sz + t[2];
-      if (!(Z > 1)) continue;
-      const iz = 1 / Z;
-      const a2 = o.articulationMm[i]! * o.articulationMm[i]!;
-      const j00 = s.fx * iz, j02 = -s.fx * X * iz * iz;
-      const j11 = s.fy * iz, j12 = -s.fy * Y * iz * iz;
-      rr.push(s.fx * X * iz + s.cx - obs[i * 2]!, s.fy * Y * iz + s.cy - obs[i * 2 + 1]!, a2 * (j00 * j00 + j02 * j02), a2 * j02 * j12, a2 * (j11 * j11 + j12 * j12));
+    for (const g of groups) {
+      const d = 2 * g.points.length;
+      const A = new Float64Array(d * d);
+      if (!groupCovariance(s, r, t, g, o, A, cp)) continue;
+      const gone: number[] = [];
+      g.points.forEach((i, p) => { if (Number.isNaN(obs[i * 2]!)) gone.push(2 * p, 2 * p + 1); });
+      const miss = gone.length / 2;
+      if (miss === g.points.length) continue;
+      const res = new Float64Array(d);
+      g.points.forEach((i, p) => {
+        if (Number.isNaN(obs[i * 2]!)) return;
+        camPoint(s, r, t, i, cp);
+        res[2 * p] = s.fx * cp[3]! + s.cx - obs[i * 2]!;
+        res[2 * p + 1] = s.fy * cp[4]! + s.cy - obs[i * 2 + 1]!;
+      });
+      items.push({ d, r: res, A, k: g.points.length - miss, gone });
+      pts += g.points.length - miss;
     }
   }
-  const pts = rr.length / 5;
-  const k = o.huber;
+  const hub = o.huber;
+  const M = new Float64Array(WS);
+  const y = new Float64Array(6);
   const nll = (ls: number, lk: number): number => {
     const s2 = Math.exp(2 * ls), k2 = Math.exp(2 * lk);
     let sum = 0;
-    for (let p = 0; p < rr.length; p += 5) {
-      const r0 = rr[p]!, r1 = rr[p + 1]!;
-      const a = s2 + k2 * rr[p + 2]!, b = k2 * rr[p + 3]!, c = s2 + k2 * rr[p + 4]!;
-      const det = a * c - b * b;
-      const q = (c * r0 * r0 - 2 * b * r0 * r1 + a * r1 * r1) / det;
+    for (const it of items) {
+      const d = it.d;
+      for (let a = 0; a < d * d; a++) M[a] = k2 * it.A[a]!;
+      for (let a = 0; a < d; a++) M[a * d + a]! += s2;
+      // Missing points: marginalised by a huge variance, added after scaling so the log-determinant's
+      // dependence on s and k stays that of the observed points.
+      for (const a of it.gone) M[a * d + a]! += MISSING_VAR;
+      if (!choleskyInPlace(M, d)) return Infinity;
+      let logdet = 0;
+      let q = 0;
+      for (let a = 0; a < d; a++) {
+        let x = it.r[a]!;
+        for (let b = 0; b < a; b++) x -= M[a * d + b]! * y[b]!;
+        y[a] = x / M[a * d + a]!;
+        q += y[a]! * y[a]!;
+        logdet += 2 * Math.log(M[a * d + a]!);
+      }
+      const hk = hub * Math.sqrt(it.k);
       const e = Math.sqrt(q);
-      sum += (e <= k ? q : 2 * k * e - k * k) + Math.log(det);
+      sum += (e <= hk ? q : 2 * hk * e - hk * hk) + logdet;
     }
     return sum;
   };
@@ -544,4 +681,66 @@ export function estimateNoiseModel(
   }
   const dofScale = Math.sqrt((2 * pts) / Math.max(1, 2 * pts - 6 * views - freeIntrinsics));
   return { pixelNoise: Math.exp(ls) * dofScale, articulationScale: Math.exp(lk) * dofScale };
+}
+
+/**
+ * The other pose a near-planar hand can take for the same image (the planar pose ambiguity): the hand-plane
+ * normal reflected about the line of sight to the hand's centre, the centre kept in place.
+ */
+export function twinPose(s: BundleState, pose: { r: Mat3; t: V3 }): { r: Mat3; t: V3 } {
+  const { r, t } = pose;
+  let cx = 0, cy = 0, cz = 0;
+  for (let i = 0; i < N; i++) {
+    cx += s.shape[i * 3]! / N;
+    cy += s.shape[i * 3 + 1]! / N;
+    cz += s.shape[i * 3 + 2]! / N;
+  }
+  const c: V3 = [r[0]! * cx + r[1]! * cy + r[2]! * cz + t[0], r[3]! * cx + r[4]! * cy + r[5]! * cz + t[1], r[6]! * cx + r[7]! * cy + r[8]! * cz + t[2]];
+  const cl = Math.hypot(c[0], c[1], c[2]);
+  const l: V3 = [c[0] / cl, c[1] / cl, c[2] / cl];
+  const n: V3 = [r[2]!, r[5]!, r[8]!];
+  const nl = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+  const n2: V3 = [2 * nl * l[0] - n[0], 2 * nl * l[1] - n[1], 2 * nl * l[2] - n[2]];
+  // Minimal rotation taking n to n2, applied in the camera frame.
+  const ax: V3 = [n[1] * n2[2] - n[2] * n2[1], n[2] * n2[0] - n[0] * n2[2], n[0] * n2[1] - n[1] * n2[0]];
+  const sa = Math.hypot(ax[0], ax[1], ax[2]);
+  const ca = n[0] * n2[0] + n[1] * n2[1] + n[2] * n2[2];
+  const ang = Math.atan2(sa, ca);
+  if (sa < 1e-9) return { r: r.slice(), t: [t[0], t[1], t[2]] };
+  const q = rodrigues([(ax[0] / sa) * ang, (ax[1] / sa) * ang, (ax[2] / sa) * ang]);
+  const r2 = mat3Mul(q, r);
+  // Keep the centre: t2 = c - R2 centre_shape.
+  const t2: V3 = [
+    c[0] - (r2[0]! * cx + r2[1]! * cy + r2[2]! * cz),
+    c[1] - (r2[3]! * cx + r2[4]! * cy + r2[5]! * cz),
+    c[2] - (r2[6]! * cx + r2[7]! * cy + r2[8]! * cz),
+  ];
+  return { r: r2, t: t2 };
+}
+
+/**
+ * Re-examines every view's pose with the intrinsics and shape held: refines the current pose and its planar
+ * twin (pose only) and keeps the better. A view caught in the wrong branch of the planar ambiguity otherwise
+ * stays there, and drags the focal length or ends up rejected as an outlier. `views`: the indices to
+ * examine. Returns the number of views whose pose changed branch.
+ */
+export function resolvePoseAmbiguities(s: BundleState, data: BundleData, o: BundleOptions, views: readonly number[], iterations = 10): number {
+  let flipped = 0;
+  const po: BundleOptions = { ...o, estimateFocal: false, estimateShape: false, estimatePrincipalPoint: false, maxIterations: iterations };
+  for (const v of views) {
+    const one = (pose: { r: Mat3; t: V3 }) =>
+      bundleAdjust(
+        { fx: s.fx, fy: s.fy, cx: s.cx, cy: s.cy, shape: s.shape, poses: [pose] },
+        { image: [data.image[v]!], shapePrior: data.shapePrior, rotationPrior: data.rotationPrior ? [data.rotationPrior[v]!] : undefined, articulation: data.articulation },
+        po,
+      );
+    const a = one(s.poses[v]!);
+    const b = one(twinPose(s, s.poses[v]!));
+    // The shape prior is the same constant in both; compare the view's own terms.
+    if (b.cost < a.cost - 1e-9) {
+      s.poses[v] = b.state.poses[0]!;
+      flipped++;
+    } else s.poses[v] = a.state.poses[0]!;
+  }
+  return flipped;
 }

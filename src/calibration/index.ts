@@ -4,6 +4,8 @@
  * the planar baseline and card detection.
  */
 export * from './solve-intrinsics.js';
+export { refineLandmarks } from './landmark-refine.js';
+export type { GrayImage, RefineOptions, RefineResult } from './landmark-refine.js';
 export { loadOpenCV } from './opencv.js';
 export { normalizeLight, normalizedLightCopy, meanLuma, isDim, lightGain, LIGHT_DEFAULTS } from './light.js';
 export type { ImageLike, LightOptions, LightResult } from './light.js';

@@ -7,7 +7,9 @@
  */
 import { TryOnError } from '../core/errors.js';
 import type { Vec2, Vec3 } from '../math/types.js';
-import { bundleAdjust, estimateNoiseModel, type BundleData, type BundleOptions, type BundleResult, type BundleState } from './bundle-adjust.js';
+import { articulationGroups } from './articulation.js';
+import { refineLandmarks, type GrayImage } from './landmark-refine.js';
+import { bundleAdjust, estimateNoiseModel, resolvePoseAmbiguities, type BundleData, type BundleOptions, type BundleState } from './bundle-adjust.js';
 import {
   allFinite,
   DEFAULT_OPENNESS_THRESHOLD,
@@ -26,6 +28,11 @@ export interface HandView {
   landmarks: readonly Vec2[];
   /** The 21 MediaPipe world landmarks, in metres, hand-centred (as MediaPipe gives them). */
   worldLandmarks: readonly Vec3[];
+  /**
+   * Optional grey (luma) image of the frame, or a crop of it around the hand with its offset, in the same
+   * pixels as `landmarks`: lets 'bundle' refine the landmarks on the image (`refineLandmarks`).
+   */
+  image?: GrayImage;
 }
 
 export interface ImageSize {
@@ -46,7 +53,9 @@ export type ViewRejectionReason =
   /** The fingers are not extended (openness below `opennessThreshold`). */
   | 'not-open'
   /** 'bundle' only: the view's reprojection error is far above the others' (motion blur, mistracking). */
-  | 'reprojection-outlier';
+  | 'reprojection-outlier'
+  /** 'bundle' with images only: too few of the refined landmarks could be matched in this view. */
+  | 'not-matched';
 
 export interface RejectedView {
   index: number;
@@ -70,6 +79,8 @@ export interface IntrinsicsSolution {
   method: CalibrationMethod;
   /** Whether the principal point was estimated (true) or fixed (false). */
   principalPointEstimated: boolean;
+  /** 'bundle' with images: how many of the 21 landmarks were followed on the image and used (0 = none, MediaPipe's points used). */
+  refinedLandmarks: number;
 }
 
 export interface SolveIntrinsicsOptions {
@@ -103,7 +114,13 @@ export interface SolveIntrinsicsOptions {
   pixelNoise?: number;
   /** 'bundle': std of the shape prior around the tracker's mean world landmarks, mm. Default 8. */
   shapePriorMm?: number;
-  /** 'bundle': per-landmark articulation std (21 values), mm. Default: 1.5 at wrist and MCPs up to 7-8 at the tips. */
+  /**
+   * 'bundle': how the fingers may flex from view to view. 'joints' (default): each finger's PIP, DIP and tip
+   * move together by small rotations of its joints (a few degrees of flex and splay), plus a small
+   * independent term per landmark; 'independent': every landmark moves on its own (`articulationMm`).
+   */
+  articulationModel?: 'joints' | 'independent';
+  /** 'bundle': per-landmark independent articulation std (21 values), mm. Default: `DEFAULT_ARTICULATION_MM` ('joints') or `INDEPENDENT_ARTICULATION_MM`. */
   articulationMm?: readonly number[];
   /** 'bundle': horizontal field-of-view range of the coarse focal profile, degrees. Default [40, 110]. */
   fovRangeDeg?: [number, number];
@@ -119,12 +136,30 @@ export interface SolveIntrinsicsOptions {
    * orientation error is several degrees).
    */
   rotationPriorDeg?: number;
+  /**
+   * 'bundle': when every view carries an `image`, follow the landmarks on the image (patch matching against
+   * a reference view) and solve on the matched points. Default true; views without images are never refined.
+   */
+  refineLandmarks?: boolean;
   /** 'bundle': fx and fy estimated separately. Default false (fx = fy). */
   separateFocal?: boolean;
 }
 
-/** Default articulation std per landmark, mm: tight at the palm, looser towards the fingertips. */
+/**
+ * Default articulation std per landmark, mm, with the 'joints' model: what the finger-joint model
+ * (./articulation.ts) leaves, small and growing towards the tips. Both are scaled by the noise estimate.
+ */
 export const DEFAULT_ARTICULATION_MM: readonly number[] = [
+  0.3, // wrist
+  0.5, 0.8, 1.2, 1.6, // thumb CMC, MCP, IP, tip
+  0.3, 0.6, 1, 1.4, // index
+  0.3, 0.6, 1, 1.4, // middle
+  0.3, 0.6, 1, 1.4, // ring
+  0.3, 0.6, 1, 1.4, // pinky
+];
+
+/** Articulation std per landmark, mm, with the 'independent' model: tight at the palm, looser towards the fingertips. */
+export const INDEPENDENT_ARTICULATION_MM: readonly number[] = [
   1.5, // wrist
   2.5, 4, 6, 8, // thumb CMC, MCP, IP, tip
   1.5, 3, 5, 7, // index
@@ -240,6 +275,40 @@ export function tiltSpreadDeg(normals: readonly V3[]): number {
   return Math.sqrt(s / Math.max(1, normals.length)) / DEG;
 }
 
+/** Fewest refined landmarks worth solving on, and fewest matched landmarks for a view to stay in that solve. */
+const MIN_REFINED_LANDMARKS = 8;
+const MIN_MATCHED_PER_VIEW = 6;
+
+/** Homography from the prior shape's plane to a view's observed points (NaN = not observed, skipped). */
+function observedHomography(planeXY: Float64Array, im: Float64Array): number[] | null {
+  const src: number[] = [];
+  const dst: number[] = [];
+  for (let i = 0; i < HAND_LANDMARKS; i++) {
+    if (Number.isNaN(im[i * 2]!)) continue;
+    src.push(planeXY[i * 2]!, planeXY[i * 2 + 1]!);
+    dst.push(im[i * 2]!, im[i * 2 + 1]!);
+  }
+  return src.length >= 8 ? homography(src, dst, src.length / 2) : null;
+}
+
+/** Most views the coarse focal-length profile runs on. */
+const PROFILE_VIEWS = 16;
+
+/** `count` indices spread evenly over 0..n-1 (all of them when n <= count). */
+function evenlySpaced(n: number, count: number): number[] {
+  if (n <= count) return Array.from({ length: n }, (_, i) => i);
+  return Array.from({ length: count }, (_, k) => Math.round((k * (n - 1)) / (count - 1)));
+}
+
+/** Views whose reprojection RMS is over twice the median: candidates for the other planar pose branch. */
+function suspectViews(viewRms: readonly number[]): number[] {
+  const sorted = viewRms.slice().sort((a, b) => a - b);
+  const med = sorted[Math.floor(sorted.length / 2)] ?? 0;
+  const out: number[] = [];
+  viewRms.forEach((e, v) => { if (e > 2 * med) out.push(v); });
+  return out;
+}
+
 function degenerateTooFew(usable: number, min: number, rejected: RejectedView[]): TryOnError {
   const why = rejected.length ? ` (${rejected.length} rejected: ${summarise(rejected)})` : '';
   return new TryOnError(
@@ -285,7 +354,7 @@ export async function solveIntrinsics(
   const images = prep.used.map((i) => views[i]!.landmarks.slice(0, HAND_LANDMARKS));
   if (method === 'planar') return solvePlanar(prep, images, imageSize, options);
   if (method !== 'bundle') throw new TryOnError('invalid-argument', `Unknown calibration method '${String(method)}'.`);
-  return solveBundle(prep, shape, rotations, images, imageSize, options, minViews, minTilt);
+  return solveBundle(prep, shape, rotations, images, imageSize, options, minViews, minTilt, views);
 }
 
 async function solvePlanar(
@@ -323,6 +392,7 @@ async function solvePlanar(
     rejectedViews: prep.rejected.slice().sort((a, b) => a.index - b.index),
     method: 'planar',
     principalPointEstimated: !fix,
+    refinedLandmarks: 0,
   };
 }
 
@@ -335,14 +405,16 @@ function solveBundle(
   options: SolveIntrinsicsOptions,
   minViews: number,
   minTilt: number,
+  frames: readonly HandView[],
 ): IntrinsicsSolution {
   const { width, height } = imageSize;
   const c0 = options.principalPoint ?? { x: width / 2, y: height / 2 };
   const ppMode = options.estimatePrincipalPoint ?? 'auto';
+  const jointModel = (options.articulationModel ?? 'joints') === 'joints';
   const base: BundleOptions = {
     pixelNoise: options.pixelNoise ?? 2,
     shapePriorMm: options.shapePriorMm ?? 8,
-    articulationMm: options.articulationMm ?? DEFAULT_ARTICULATION_MM,
+    articulationMm: options.articulationMm ?? (jointModel ? DEFAULT_ARTICULATION_MM : INDEPENDENT_ARTICULATION_MM),
     huber: options.huber ?? 2.5,
     estimateFocal: true,
     shareFocal: !options.separateFocal,
@@ -353,33 +425,64 @@ function solveBundle(
   };
   if (base.articulationMm.length < HAND_LANDMARKS) throw new TryOnError('invalid-argument', 'articulationMm needs 21 values.');
   let idx = prep.used.slice();
+  let refinedCount = 0;
   let imgs = images.map((lm) => Float64Array.from(lm.flatMap((p) => [p.x, p.y])));
   const rejected = prep.rejected.slice();
+
+  // Landmark refinement on the image (when every view carries a grey image): follow the surface point under
+  // each landmark of a reference view into the other views by patch matching, and solve on those points
+  // only: MediaPipe's own points carry a tilt-dependent bias that goes straight into f.
+  let rots = rotationsIn.slice();
+  const grays = idx.map((k) => frames[k]?.image);
+  if ((options.refineLandmarks ?? true) && grays.every((g): g is GrayImage => !!g && g.width > 0 && g.height > 0)) {
+    const rf = refineLandmarks(imgs, grays as GrayImage[]);
+    const use = rf.refined;
+    if (use.filter(Boolean).length >= MIN_REFINED_LANDMARKS) {
+      const refined = rf.image.map((a) => Float64Array.from(a, (x, k) => (use[k >> 1] ? x : NaN)));
+      // A view needs enough matched points for its pose; the others leave the solve.
+      const keep = refined.map((a) => { let n = 0; for (let k = 0; k < a.length; k += 2) if (!Number.isNaN(a[k]!)) n++; return n >= MIN_MATCHED_PER_VIEW; });
+      if (keep.filter(Boolean).length >= minViews) {
+        keep.forEach((k, j) => { if (!k) rejected.push({ index: idx[j]!, reason: 'not-matched' }); });
+        idx = idx.filter((_, j) => keep[j]);
+        imgs = refined.filter((_, j) => keep[j]);
+        rots = rots.filter((_, j) => keep[j]);
+        refinedCount = use.filter(Boolean).length;
+      }
+    }
+  }
 
   const planeXY = new Float64Array(HAND_LANDMARKS * 2);
   for (let i = 0; i < HAND_LANDMARKS; i++) {
     planeXY[i * 2] = shape[i * 3]!;
     planeXY[i * 2 + 1] = shape[i * 3 + 1]!;
   }
-  let hs = imgs.map((im) => homography(planeXY, im, HAND_LANDMARKS));
+  let hs = imgs.map((im) => observedHomography(planeXY, im));
   if (hs.some((h) => !h)) throw new TryOnError('calibration-degenerate', 'A view has collinear landmarks: keep the hand open.');
 
-  const initAt = (f: number, hsNow: number[][]): BundleState => ({
+  const initAt = (f: number, hsNow: number[][], viewIndex?: readonly number[]): BundleState => ({
     fx: f,
     fy: f,
     cx: c0.x,
     cy: c0.y,
-    shape: Float64Array.from(shape),
+    // Start flat (the homographies that give the poses assume a plane); the prior stays the tracker's shape.
+    shape: Float64Array.from(shape, (v, k) => (k % 3 === 2 ? 0 : v)),
     poses: hsNow.map((h, j) => {
       const p = poseFromHomography(h, f, f, c0.x, c0.y);
       // Planar pose ambiguity: when the homography's rotation disagrees with the tracker's, take the tracker's.
-      const d = rotationToRodrigues(mat3Mul(mat3Transpose(rots[j]!), p.r));
+      const d = rotationToRodrigues(mat3Mul(mat3Transpose(rots[viewIndex ? viewIndex[j]! : j]!), p.r));
       if (base.rotationPriorDeg && Math.hypot(d[0], d[1], d[2]) > 30 * DEG) p.r = rots[j]!.slice();
       return p;
     }),
   });
-  let rots = rotationsIn.slice();
-  let data: BundleData = { image: imgs, shapePrior: shape, rotationPrior: rots };
+  const articulation = jointModel ? articulationGroups(shape) : undefined;
+  let data: BundleData = { image: imgs, shapePrior: shape, rotationPrior: rots, articulation };
+
+  // The rotation prior ('auto'): the first solves go without it, and it is switched on afterwards only
+  // if the data agree with it (below). A tracker's orientation can be off by tens of degrees, and a prior
+  // active from the start pulls the solve into a basin where it then looks consistent.
+  const priorLater = options.rotationPriorDeg === undefined && !!base.rotationPriorDeg;
+  const rotationPriorDeg = base.rotationPriorDeg ?? 0;
+  if (priorLater) base.rotationPriorDeg = 0;
 
   // Coarse profile over f (fixed f, free poses and shape), then refine the best.
   const [fovLo, fovHi] = options.fovRangeDeg ?? [40, 110];
@@ -390,36 +493,51 @@ function solveBundle(
   for (let k = 0; k < steps; k++) candidates.push(fMin * Math.pow(fMax / fMin, k / (steps - 1)));
   const fClosed = closedFormFocal(hs as number[][], c0.x, c0.y);
   if (Number.isFinite(fClosed) && fClosed > fMin * 0.8 && fClosed < fMax * 1.25) candidates.push(fClosed);
-  let best: BundleResult | null = null;
+  // The profile only picks the basin: it runs on at most PROFILE_VIEWS views spread over the set, and the
+  // winning focal length then starts the full solve from the homography poses of every view.
+  const pick = evenlySpaced(imgs.length, PROFILE_VIEWS);
+  const profileData: BundleData = { ...data, image: pick.map((j) => imgs[j]!), rotationPrior: pick.map((j) => rots[j]!) };
+  const profileHs = pick.map((j) => hs[j]!) as number[][];
+  let bestF = NaN;
+  let bestCost = Infinity;
   for (const f of candidates) {
-    const r = bundleAdjust(initAt(f, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
-    if (Number.isFinite(r.cost) && (!best || r.cost < best.cost)) best = r;
+    const r = bundleAdjust(initAt(f, profileHs, pick), profileData, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
+    if (Number.isFinite(r.cost) && r.cost < bestCost) {
+      bestCost = r.cost;
+      bestF = f;
+    }
   }
-  if (!best) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
+  if (!Number.isFinite(bestF)) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
+  let best = bundleAdjust(initAt(bestF, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
   // Re-solves below start from a converged state: capped to keep the worst case fast.
-  let sol = bundleAdjust(best.state, data, { ...base, maxIterations: 40 });
+  // Views in the wrong branch of the planar pose ambiguity show up as reprojection errors well above the
+  // rest: try their twin pose (before and after the joint solve), and re-solve when one flips.
+  resolvePoseAmbiguities(best.state, data, base, suspectViews(best.viewRms));
+  let sol = bundleAdjust(best.state, data, { ...base, maxIterations: 40, covariance: false });
+  const suspects = suspectViews(sol.viewRms);
+  if (suspects.length) {
+    const st = { ...sol.state, poses: sol.state.poses.slice() };
+    if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: 40, covariance: false });
+  }
 
-  // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed) and
-  // re-solve, so the data and the priors are weighted by the noise these views really have.
+  // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed), so the
+  // data and the priors are weighted by the noise these views really have.
   if (options.pixelNoise === undefined) {
     const nm = estimateNoiseModel(sol.state, data, base, 1);
     base.pixelNoise = nm.pixelNoise;
-    if (options.articulationMm === undefined) base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
-    sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25 });
-  }
-
-  // Data check of the rotation prior: re-solve without it (warm start) and measure the per-axis RMS angle
-  // between those rotations and the tracker's. A real tracker's orientation can be off by tens of degrees,
-  // and systematically (MediaPipe reports too little tilt on strongly tilted or flat hands): a prior that
-  // tight then drags the tilt, and with it f. When the disagreement is well beyond the prior's std, the
-  // prior is wrong for these views and is dropped (widening it does not remove a bias).
-  if (options.rotationPriorDeg === undefined && base.rotationPriorDeg) {
-    const free = bundleAdjust(sol.state, data, { ...base, rotationPriorDeg: 0, maxIterations: 25 });
-    if (rotationDisagreementDeg(free.state, rots) > base.rotationPriorDeg * ROTATION_PRIOR_CHECK) {
-      base.rotationPriorDeg = 0;
-      sol = free;
+    if (options.articulationMm === undefined) {
+      base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
+      base.jointScale = (base.jointScale ?? 1) * nm.articulationScale;
     }
   }
+
+  // Data check of the rotation prior: the per-axis RMS angle between the prior-free solution's rotations and
+  // the tracker's. A real tracker's orientation can be off by tens of degrees, and systematically
+  // (MediaPipe reports too little tilt on strongly tilted or flat hands): a prior that tight then drags
+  // the tilt, and with it f. Only when the disagreement is within the prior's reach is it switched on
+  // (widening it does not remove a bias).
+  if (priorLater && rotationDisagreementDeg(sol.state, rots) <= rotationPriorDeg * ROTATION_PRIOR_CHECK) base.rotationPriorDeg = rotationPriorDeg;
+  sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25, covariance: false });
 
   // Outlier views: reprojection RMS far above the median.
   if (options.rejectOutliers ?? true) {
@@ -434,29 +552,24 @@ function solveBundle(
       imgs = imgs.filter((_, j) => keep[j]);
       hs = hs.filter((_, j) => keep[j]);
       rots = rots.filter((_, j) => keep[j]);
-      data = { image: imgs, shapePrior: shape, rotationPrior: rots };
-      const st = { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) };
-      sol = bundleAdjust(st, data, { ...base, maxIterations: 25 });
+      data = { image: imgs, shapePrior: shape, rotationPrior: rots, articulation };
+      sol = { ...sol, state: { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) } };
     }
   }
 
-  // Principal point. 'auto': estimated with a Gaussian prior at `principalPoint` (real cameras put it within
-  // a few % of the centre); the prior keeps it from wandering on weak data, and fxStd then includes its
-  // uncertainty. Fixing it at the centre instead biases f by up to several % when it is 2 % off.
-  let ppEstimated = false;
-  if (ppMode === 'auto') {
-    const sd = options.principalPointPriorStd ?? 0.015;
-    sol = bundleAdjust(sol.state, data, {
-      ...base,
-      maxIterations: 25,
-      estimatePrincipalPoint: true,
-      principalPointPrior: { cx: c0.x, cy: c0.y, stdX: sd * width, stdY: sd * height },
-    });
-    ppEstimated = true;
-  } else if (ppMode === true) {
-    sol = bundleAdjust(sol.state, data, { ...base, estimatePrincipalPoint: true });
-    ppEstimated = true;
-  }
+  // Final solve, with the principal point. 'auto': estimated with a Gaussian prior at `principalPoint` (real
+  // cameras put it within a few % of the centre); the prior keeps it from wandering on weak data, and fxStd
+  // then includes its uncertainty. Fixing it at the centre instead biases f by up to several % when it is
+  // 2 % off.
+  const sd = options.principalPointPriorStd ?? 0.015;
+  const ppOptions: Partial<BundleOptions> =
+    ppMode === 'auto'
+      ? { estimatePrincipalPoint: true, principalPointPrior: { cx: c0.x, cy: c0.y, stdX: sd * width, stdY: sd * height } }
+      : ppMode === true
+        ? { estimatePrincipalPoint: true }
+        : {};
+  const ppEstimated = ppMode === 'auto' || ppMode === true;
+  sol = bundleAdjust(sol.state, data, { ...base, ...ppOptions, maxIterations: 25 });
 
   // Tilt check on the solved poses (the tracker's 3D orientation can be unreliable).
   const spread = tiltSpreadDeg(sol.state.poses.map((p) => [p.r[2]!, p.r[5]!, p.r[8]!] as V3));
@@ -478,5 +591,6 @@ function solveBundle(
     rejectedViews: rejected.sort((a, b) => a.index - b.index),
     method: 'bundle',
     principalPointEstimated: ppEstimated,
+    refinedLandmarks: refinedCount,
   };
 }

@@ -12,6 +12,20 @@ export interface Vec3 {
 }
 
 /**
+ * A grey (luma 0-255) image: a frame, or a crop of one, possibly downsampled. Pixel (i, j) of `data` (row
+ * major) lies at (x0 + i, y0 + j) in the frame downsampled `scale` times (scale 1, 2, 4 ...: frame pixel u
+ * is at (u + 0.5) / scale - 0.5 there). Defaults: x0 = y0 = 0, scale = 1.
+ */
+export interface GrayImage {
+  width: number;
+  height: number;
+  data: ArrayLike<number>;
+  x0?: number;
+  y0?: number;
+  scale?: number;
+}
+
+/**
  * Pinhole camera intrinsics in OpenCV's convention (x right, y down, z forward), in pixels of an image of
  * `width` x `height`. k1, k2 are radial distortion coefficients (zero when unknown).
  */

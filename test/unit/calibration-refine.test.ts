@@ -1,0 +1,154 @@
+import { describe, expect, it } from '@jest/globals';
+import { refineLandmarks, type GrayImage } from '../../src/calibration/landmark-refine.js';
+import { mat3Apply, mat3Transpose, mulberry32, rodrigues, type Mat3 } from '../../src/calibration/linalg.js';
+import { handPoints, randomHandModel } from '../../src/calibration/synthetic-hands.js';
+
+// A flat hand (z = 0 in the hand frame) with a printed texture, seen by a 320x240 camera from several tilts.
+const W = 320, H = 240, F = 300, CX = 160, CY = 120;
+const DEG = Math.PI / 180;
+const shape = Float64Array.from(handPoints(randomHandModel(mulberry32(3), { flat: true })));
+const rand = mulberry32(77);
+const blobs = Array.from({ length: 400 }, () => ({ x: -80 + 160 * rand(), y: -40 + 220 * rand(), s: 2 + 5 * rand(), a: -80 + 160 * rand() }));
+// Sampled once on a 0.5 mm grid (bilinear lookup) to keep the renders fast.
+const TX0 = -100, TY0 = -60, TS = 0.5, TW = 400, TH = 520;
+const texGrid = new Float32Array(TW * TH);
+for (let j = 0; j < TH; j++)
+  for (let i = 0; i < TW; i++) {
+    const x = TX0 + i * TS, y = TY0 + j * TS;
+    let v = 128;
+    for (const b of blobs) {
+      const d2 = (x - b.x) ** 2 + (y - b.y) ** 2;
+      if (d2 < 9 * b.s * b.s) v += b.a * Math.exp(-d2 / (2 * b.s * b.s));
+    }
+    texGrid[j * TW + i] = Math.max(0, Math.min(255, v));
+  }
+const texture = (x: number, y: number) => {
+  const fx = (x - TX0) / TS, fy = (y - TY0) / TS;
+  const i = Math.floor(fx), j = Math.floor(fy);
+  if (i < 0 || j < 0 || i + 1 >= TW || j + 1 >= TH) return 128;
+  const ax = fx - i, ay = fy - j;
+  const o = j * TW + i;
+  return (texGrid[o]! * (1 - ax) + texGrid[o + 1]! * ax) * (1 - ay) + (texGrid[o + TW]! * (1 - ax) + texGrid[o + TW + 1]! * ax) * ay;
+};
+const flip: Mat3 = [1, 0, 0, 0, -1, 0, 0, 0, -1]; // palm towards the camera, fingers up
+const poses = [
+  [0, 0, 0],
+  [25, 0, 0],
+  [-20, 10, 0],
+  [0, 30, 5],
+  [15, -25, -5],
+  [-30, -10, 10],
+].map(([ax, ay, az], k) => ({ r: mat3Mul(rodrigues([ax! * DEG, ay! * DEG, az! * DEG]), flip), t: [k * 4 - 10, 40, 420 + 15 * k] as [number, number, number] }));
+
+function mat3Mul(a: Mat3, b: Mat3): Mat3 {
+  const r = new Array<number>(9).fill(0);
+  for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) for (let k = 0; k < 3; k++) r[i * 3 + j]! += a[i * 3 + k]! * b[k * 3 + j]!;
+  return r;
+}
+
+/** Renders the textured plane (ray-plane intersection per pixel; background: flat grey). */
+function render(pose: { r: Mat3; t: [number, number, number] }, tex: (x: number, y: number) => number): GrayImage {
+  const data = new Uint8Array(W * H);
+  const rt = mat3Transpose(pose.r);
+  const o = mat3Apply(rt, [-pose.t[0], -pose.t[1], -pose.t[2]]); // camera centre in the hand frame
+  for (let y = 0; y < H; y++)
+    for (let x = 0; x < W; x++) {
+      const d = mat3Apply(rt, [(x - CX) / F, (y - CY) / F, 1]);
+      const s = -o[2] / d[2];
+      data[y * W + x] = s > 0 ? Math.round(tex(o[0] + s * d[0], o[1] + s * d[1])) : 90;
+    }
+  return { width: W, height: H, data };
+}
+
+const project = (pose: { r: Mat3; t: [number, number, number] }, p: ArrayLike<number>, o = 0) => {
+  const c = mat3Apply(pose.r, p, o);
+  return [(F * (c[0] + pose.t[0])) / (c[2] + pose.t[2]) + CX, (F * (c[1] + pose.t[1])) / (c[2] + pose.t[2]) + CY] as const;
+};
+
+/** The hand-plane point under an image position of a view. */
+function backProject(pose: { r: Mat3; t: [number, number, number] }, u: number, v: number): [number, number, number] {
+  const rt = mat3Transpose(pose.r);
+  const o = mat3Apply(rt, [-pose.t[0], -pose.t[1], -pose.t[2]]);
+  const d = mat3Apply(rt, [(u - CX) / F, (v - CY) / F, 1]);
+  const s = -o[2] / d[2];
+  return [o[0] + s * d[0], o[1] + s * d[1], 0];
+}
+
+describe('refineLandmarks', () => {
+  // Tracker-like landmarks: the true projections plus a few pixels of error that differs per view.
+  const jitter = mulberry32(5);
+  const observed = poses.map((pose) => {
+    const a = new Float64Array(42);
+    for (let i = 0; i < 21; i++) {
+      const [u, v] = project(pose, shape, i * 3);
+      a[i * 2] = u + 3 * (jitter() - 0.5) * 2;
+      a[i * 2 + 1] = v + 3 * (jitter() - 0.5) * 2;
+    }
+    return a;
+  });
+
+  it('follows the surface point under each reference landmark into every view to a fraction of a pixel', () => {
+    const images = poses.map((p) => render(p, texture));
+    const r = refineLandmarks(observed, images);
+    expect(r.reference).toBeLessThan(2); // one of the two nearest, most frontal views
+    expect(r.refined.filter(Boolean).length).toBeGreaterThanOrEqual(15);
+    let worst = 0;
+    let matched = 0;
+    const errs: number[] = [];
+    for (let v = 0; v < poses.length; v++) {
+      if (v === r.reference) continue;
+      for (let i = 0; i < 21; i++) {
+        const x = r.image[v]![i * 2]!;
+        if (Number.isNaN(x)) continue;
+        // Truth: the plane point under the reference landmark, projected into view v.
+        const p = backProject(poses[r.reference]!, observed[r.reference]![i * 2]!, observed[r.reference]![i * 2 + 1]!);
+        const [u, w] = project(poses[v]!, p);
+        worst = Math.max(worst, Math.hypot(x - u, r.image[v]![i * 2 + 1]! - w));
+        errs.push(Math.hypot(x - u, r.image[v]![i * 2 + 1]! - w));
+        matched++;
+      }
+    }
+    expect(matched).toBeGreaterThan(60);
+    errs.sort((a, b) => a - b);
+    // Measured: median 0.04 px, worst 0.40 px (against up to 3 px of error in the guiding landmarks).
+    expect(errs[errs.length >> 1]).toBeLessThan(0.1);
+    expect(worst).toBeLessThan(0.6);
+    // The reference view keeps the tracker's landmarks: they define the points.
+    expect(Array.from(r.image[r.reference]!)).toEqual(Array.from(observed[r.reference]!));
+  });
+
+  it('refines nothing on a textureless hand (a smooth shading gradient)', () => {
+    const images = poses.map((p) => render(p, (x, y) => 100 + 0.3 * x + 0.2 * y));
+    const r = refineLandmarks(observed, images);
+    expect(r.refined.some(Boolean)).toBe(false);
+  });
+
+  it('accepts crops of the frame with their offset', () => {
+    const full = poses.map((p) => render(p, texture));
+    // Each view cropped to its landmarks' box plus a 40 % margin, as the capture flow keeps them.
+    const crops = full.map((img, v) => {
+      const xs = [], ys = [];
+      for (let i = 0; i < 21; i++) { xs.push(observed[v]![i * 2]!); ys.push(observed[v]![i * 2 + 1]!); }
+      const mx = 0.4 * (Math.max(...xs) - Math.min(...xs)), my = 0.4 * (Math.max(...ys) - Math.min(...ys));
+      const x0 = Math.max(0, Math.floor(Math.min(...xs) - mx)), y0 = Math.max(0, Math.floor(Math.min(...ys) - my));
+      const w = Math.min(W, Math.ceil(Math.max(...xs) + mx)) - x0, h = Math.min(H, Math.ceil(Math.max(...ys) + my)) - y0;
+      const data = new Uint8Array(w * h);
+      for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) data[y * w + x] = img.data[(y + y0) * W + x + x0]!;
+      return { width: w, height: h, data, x0, y0 };
+    });
+    const a = refineLandmarks(observed, full);
+    const b = refineLandmarks(observed, crops);
+    // Same matches (to the sub-pixel step tolerance), except where a search window reaches the crop's edge.
+    let same = 0, both = 0;
+    for (let v = 0; v < poses.length; v++)
+      for (let k = 0; k < 42; k += 2) {
+        const x = a.image[v]![k]!, y = b.image[v]![k]!;
+        if (Number.isNaN(x) || Number.isNaN(y)) continue;
+        both++;
+        const d = Math.hypot(y - x, b.image[v]![k + 1]! - a.image[v]![k + 1]!);
+        if (d < 0.02) same++;
+      }
+    expect(both).toBeGreaterThan(50);
+    expect(same / both).toBeGreaterThan(0.9);
+  });
+});
