@@ -3,7 +3,7 @@
  * with a stable reason, and the accepted set is steered towards tilt in several directions, because a
  * hand held parallel to the screen leaves the focal length unobservable. Pure: no DOM, tested in Node.
  */
-import type { Vec2, Vec3 } from '../math/types.js';
+import type { GrayImage, Vec2, Vec3 } from '../math/types.js';
 import { DEFAULT_OPENNESS_THRESHOLD, DEFAULT_PLANARITY_THRESHOLD, fitPlane, openness, planarity } from './hand-geometry.js';
 import type { HandView } from './solve-intrinsics.js';
 
@@ -48,6 +48,8 @@ export interface HandObservation {
   score: number;
   /** ms */
   time: number;
+  /** Grey crop of the frame around the hand, kept with the view for the solver's landmark refinement. */
+  image?: GrayImage;
 }
 
 export interface FrameVerdict {
@@ -137,7 +139,11 @@ export class CalibrationCapture {
     });
     if (similar || this.accepted.length >= this.o.maxViews) return { ...base, accepted: false, reason: 'too-similar' };
     this.accepted.push({
-      view: { landmarks: hand.landmarks.map((p) => ({ x: p.x, y: p.y })), worldLandmarks: hand.worldLandmarks.map((p) => ({ ...p })) },
+      view: {
+        landmarks: hand.landmarks.map((p) => ({ x: p.x, y: p.y })),
+        worldLandmarks: hand.worldLandmarks.map((p) => ({ ...p })),
+        ...(hand.image ? { image: hand.image } : {}),
+      },
       normal,
       centre,
     });

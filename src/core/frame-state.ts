@@ -1,4 +1,4 @@
-import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
+import type { GrayImage, Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
 
 /** Which trackers a plugin needs; the host starts only those. */
 export type TrackerKind = 'face' | 'hand' | 'segmentation';
@@ -39,6 +39,8 @@ export interface HandState {
   worldLandmarks: readonly Vec3[];
   handedness: 'Left' | 'Right';
   score: number;
+  /** Grey crop of the frame around the hand; only while calibration asks for it (`TryOnSession.setHandCrops`). */
+  image?: GrayImage;
 }
 
 /** What an item plugin receives each frame. Read-only: plugins never mutate it. */

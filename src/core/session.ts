@@ -76,6 +76,7 @@ export class Session {
   private lastFitAt = 0;
   /** Extra trackers wanted outside items (the calibration flow asks for hands). */
   private extraTrackers = new Set<TrackerKind>();
+  private handCrops = false;
   private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
   lastFrame: FrameState | null = null;
   /** Milliseconds the SDK spent on the main thread per processed frame (pose, filter, scene update). */
@@ -149,6 +150,11 @@ export class Session {
     this.trackerKey = key;
     this.inFlight = false;
     return next;
+  }
+
+  /** Asks the tracker for a grey crop of every tracked hand (calibration's landmark refinement); off by default. */
+  setHandCrops(on: boolean): void {
+    this.handCrops = on;
   }
 
   requestTrackers(kind: TrackerKind, on: boolean): void {
@@ -254,7 +260,7 @@ export class Session {
         this.inFlight = true;
         const wanted = this.wantedTrackers();
         grabbed
-          .then((bitmap) => tracker.track(bitmap, performance.now(), { face: wanted.has('face'), hands: wanted.has('hand') }))
+          .then((bitmap) => tracker.track(bitmap, performance.now(), { face: wanted.has('face'), hands: wanted.has('hand'), handCrops: this.handCrops }))
           .then((result) => {
             if (tracker === this.tracker) this.process(result);
           })
@@ -280,7 +286,9 @@ export class Session {
       for (let i = 0; i < h.worldLandmarks.length; i += 3) {
         world.push({ x: h.worldLandmarks[i]! * 1000, y: h.worldLandmarks[i + 1]! * 1000, z: h.worldLandmarks[i + 2]! * 1000 });
       }
-      return { landmarks: toPoints(h.landmarks), worldLandmarks: world, handedness: h.handedness, score: h.score };
+      const hand: HandState = { landmarks: toPoints(h.landmarks), worldLandmarks: world, handedness: h.handedness, score: h.score };
+      if (h.crop) hand.image = h.crop;
+      return hand;
     });
     let face: FaceState | null = null;
     let reason: string | undefined;

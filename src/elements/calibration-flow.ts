@@ -112,7 +112,15 @@ export async function runCalibrationFlow(host: FlowHost, options: CalibrateOptio
       size = frame.imageSize;
       const hand = frame.hands[0];
       const verdict = capture.observe(
-        hand ? { landmarks: hand.landmarks, worldLandmarks: hand.worldLandmarks.map((p) => ({ x: p.x / 1000, y: p.y / 1000, z: p.z / 1000 })), score: hand.score, time: frame.time } : null,
+        hand
+          ? {
+              landmarks: hand.landmarks,
+              worldLandmarks: hand.worldLandmarks.map((p) => ({ x: p.x / 1000, y: p.y / 1000, z: p.z / 1000 })),
+              score: hand.score,
+              time: frame.time,
+              ...(hand.image ? { image: hand.image } : {}),
+            }
+          : null,
       );
       ui.draw(hand?.landmarks ?? null, frame.imageSize, host.layout(), verdict.accepted);
       const views = capture.views;

@@ -394,6 +394,8 @@ export class TryOnViewer extends ElementBase {
         if (!this.currentSource) throw new TryOnError('camera-unavailable', 'Calibration needs a camera, and none could be started.');
       }
       session.requestTrackers('hand', true);
+      // Grey hand crops travel with the landmarks while calibrating: the solver follows the landmarks on them.
+      session.setHandCrops(true);
       await session.ensureTrackers(['hand']);
       const result = await runCalibrationFlow(
         {
@@ -416,6 +418,7 @@ export class TryOnViewer extends ElementBase {
       this.calibrating = false;
       this.toggleAttribute('calibrating', false);
       session.requestTrackers('hand', false);
+      session.setHandCrops(false);
     }
   }
 

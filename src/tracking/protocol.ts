@@ -26,6 +26,8 @@ export interface TrackerFrame {
   /** Which trackers to run on this frame. */
   face: boolean;
   hands: boolean;
+  /** Return a grey crop of each hand (calibration's landmark refinement). */
+  handCrops?: boolean;
 }
 
 export interface TrackedFace {
@@ -40,6 +42,18 @@ export interface TrackedHand {
   worldLandmarks: Float32Array;
   handedness: 'Left' | 'Right';
   score: number;
+  /** Grey crop around the hand (box + 40 %), downsampled to at most ~320 px: only when asked (`handCrops`). */
+  crop?: HandCrop;
+}
+
+/** A grey crop of a frame (a `GrayImage` with every field set): luma 0-255, (x0, y0) in the frame downsampled `scale` times. */
+export interface HandCrop {
+  width: number;
+  height: number;
+  x0: number;
+  y0: number;
+  scale: number;
+  data: Uint8Array;
 }
 
 export interface TrackerResult {

@@ -88,7 +88,7 @@ export class TrackerClient {
   }
 
   /** Tracks one frame. The bitmap is transferred (closed for the caller). */
-  async track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean }): Promise<TrackerResult> {
+  async track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handCrops?: boolean }): Promise<TrackerResult> {
     if (this.failure) throw this.failure;
     await this.start();
     const worker = this.worker;
@@ -96,7 +96,7 @@ export class TrackerClient {
     const id = this.nextId++;
     return new Promise<TrackerResult>((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
-      worker.postMessage({ type: 'frame', id, timestamp, bitmap, face: what.face, hands: what.hands }, [bitmap]);
+      worker.postMessage({ type: 'frame', id, timestamp, bitmap, face: what.face, hands: what.hands, handCrops: what.handCrops ?? false }, [bitmap]);
     });
   }
 

@@ -21,6 +21,18 @@ describe('CalibrationCapture', () => {
     expect(covered).toBeGreaterThanOrEqual(3);
   });
 
+  it("keeps each accepted frame's grey hand crop with its view (for the solver's landmark refinement)", () => {
+    const capture = new CalibrationCapture();
+    const crop = (i: number) => ({ width: 2, height: 1, data: new Uint8Array([i, i]), x0: 10, y0: 20, scale: 2 });
+    set.views.forEach((_, i) => capture.observe({ ...observe(i, i * 1000), image: crop(i) }));
+    expect(capture.views.length).toBeGreaterThan(0);
+    for (const v of capture.views) expect(v.image?.data[0]).toBe(set.views.findIndex((s) => s.landmarks[0]!.x === v.landmarks[0]!.x));
+    // Without crops, views carry none.
+    const bare = new CalibrationCapture();
+    set.views.forEach((_, i) => bare.observe(observe(i, i * 1000)));
+    expect(bare.views.every((v) => v.image === undefined)).toBe(true);
+  });
+
   it('says why a frame is rejected', () => {
     const capture = new CalibrationCapture();
     expect(capture.observe(null).reason).toBe('no-hand');

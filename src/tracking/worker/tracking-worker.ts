@@ -6,6 +6,7 @@
  */
 import { FaceLandmarker, FilesetResolver, HandLandmarker } from '@mediapipe/tasks-vision';
 import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../../calibration/light.js';
+import { grayHandCrop } from '../hand-crop.js';
 import type { FromWorker, ToWorker, TrackedFace, TrackedHand, TrackerFrame, TrackerInit } from '../protocol.js';
 
 interface WorkerScope {
@@ -140,11 +141,19 @@ function track(frame: TrackerFrame): void {
       lm.forEach((p, i) => { out[i * 3] = p.x * width; out[i * 3 + 1] = p.y * height; out[i * 3 + 2] = p.z * width; });
       world.forEach((p, i) => { w[i * 3] = p.x; w[i * 3 + 1] = p.y; w[i * 3 + 2] = p.z; });
       const category = result.handedness[h]?.[0];
-      handsOut.push({ landmarks: out, worldLandmarks: w, handedness: category?.categoryName === 'Left' ? 'Left' : 'Right', score: category?.score ?? 0 });
+      const hand: TrackedHand = { landmarks: out, worldLandmarks: w, handedness: category?.categoryName === 'Left' ? 'Left' : 'Right', score: category?.score ?? 0 };
+      if (frame.handCrops) {
+        if (!(input instanceof ImageData)) input = pixels(bitmap);
+        hand.crop = grayHandCrop(input, out);
+      }
+      handsOut.push(hand);
     });
   }
   bitmap.close();
-  const transfer = [...faces.map((f) => f.landmarks.buffer), ...handsOut.flatMap((h) => [h.landmarks.buffer, h.worldLandmarks.buffer])];
+  const transfer = [
+    ...faces.map((f) => f.landmarks.buffer),
+    ...handsOut.flatMap((h) => [h.landmarks.buffer, h.worldLandmarks.buffer, ...(h.crop ? [h.crop.data.buffer] : [])]),
+  ];
   (scope.postMessage as (m: FromWorker, t: Transferable[]) => void)(
     { type: 'result', id: frame.id, timestamp: frame.timestamp, width, height, faces, hands: handsOut, meanLuma: meanBefore, lightNormalized: normalized, inferenceMs: performance.now() - started },
     transfer as Transferable[],
