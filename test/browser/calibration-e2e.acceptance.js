@@ -1,22 +1,25 @@
-// NOT part of `npm test` yet: its 3 % target is not met (see docs/calibration-solver.md); run it with
-// `npm run test:acceptance`.
+// NOT part of `npm test` yet: one of its four 3 % targets is not met (see docs/calibration-solver.md); run it
+// with `npm run test:acceptance`.
 //
 // End-to-end acceptance test of the intrinsics calibration with real MediaPipe: three.js (SwiftShader) renders
 // (a) the rigged WebXR generic hand (../shared/media/hand3d), posed by forward kinematics as an open hand
 // with small random finger flex and spread, and (b) a real open-palm photo (../shared/media/hands) as a
-// textured plane, each at 24 tilted poses (20-45 deg in directions sweeping the circle, plus roll) at
-// 25-50 cm in front of a blurred room backdrop, through a camera whose projection is a known K. The real
-// HandLandmarker (tasks-vision 1.2.3, full model, CPU) runs on the rendered pixels; its image landmarks
-// (normalised x width / height) and world landmarks go to solveIntrinsics (method 'bundle', defaults).
+// textured plane, each at 96 tilted poses (20-45 deg in directions sweeping the circle, plus roll; the
+// capture flow keeps up to 120 views) at 25-50 cm in front of a blurred room backdrop, through a camera
+// whose projection is a known K. The real HandLandmarker (tasks-vision 1.2.3, full model, CPU) runs on the
+// rendered pixels; its image landmarks, world landmarks and a grey crop around the hand (as the tracking
+// worker gives viewer.calibrate()) go to solveIntrinsics (method 'bundle', defaults), which follows the
+// landmarks on the crops where the subject has texture.
 // Asserted: |fx - fxTrue| / fxTrue < 3 % for each scenario, at two lenses (640x480 fx 600, ~56 deg HFOV;
 // 1280x720 ~75 deg HFOV). A first test checks the camera: three's projection equals OpenCV's formula, in
 // maths and in rendered pixels.
 //
-// Each scenario also logs two controls (not asserted) from the same frames: the solve on the true
-// projections of the subject's joints with MediaPipe's world landmarks, and on the true projections with
-// the true 3D points (perfect data). They separate what the solver does from what the tracker gives it.
-// Status (2026-12-13): the four 3 % assertions FAIL (rigged hand +5.6 / +7.0 %, photo plane +126 % and worse);
-// perfect data gives 0.0 % (plane) and 1-3 % (articulated hand); see the logged controls.
+// Each scenario also logs controls (not asserted) from the same frames: the solve without the crops, on the
+// true projections of the subject's joints with MediaPipe's world landmarks, and on the true projections
+// with the true 3D points (perfect data). They separate what the solver does from what the tracker gives it.
+// Status (2026-12-14): rigged hand -2.55 % / +3.02 % (the second misses; the hand has no texture, so only
+// MediaPipe's points are used), photo plane -1.52 % / +1.59 % (landmarks followed on the image; without the
+// crops +245 % / +212 %).
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadImage, toImageData } from './helpers/images.js';
@@ -31,6 +34,7 @@ import {
   projectThree,
 } from './helpers/hand-render.js';
 import { solveIntrinsics } from '/src/calibration/solve-intrinsics.ts';
+import { grayHandCrop } from '/src/tracking/hand-crop.ts';
 
 // The WebXR joints in MediaPipe's landmark order (wrist, thumb CMC MCP IP tip, then MCP PIP DIP tip per finger).
 const MP_JOINTS = [
@@ -44,7 +48,7 @@ const MP_JOINTS = [
   ),
 ];
 const PHOTO = '/assets/media/hands/hand_palm_open_wrist_videoframe.jpg';
-const POSES = 24;
+const POSES = 96; // the capture flow keeps up to 120 views
 const MAX_FX_ERROR = 0.03;
 const HFOV = (K) => (2 * Math.atan(K.width / 2 / K.fx) * 180) / Math.PI;
 const K_640 = { width: 640, height: 480, fx: 600, fy: 600, cx: 320, cy: 240 };
@@ -115,6 +119,8 @@ async function runScenario({ name, K, landmarker, subject, poses, perPose, truth
       renderMs += performance.now() - t;
       t = performance.now();
       const view = detectView(landmarker, img);
+      // The grey crop the tracking worker sends while calibrating (src/tracking/hand-crop.ts).
+      if (view) view.image = grayHandCrop(img, view.landmarks.flatMap((p) => [p.x, p.y, 0]));
       detectMs += performance.now() - t;
       if (!view) {
         misses++;
@@ -144,10 +150,15 @@ async function runScenario({ name, K, landmarker, subject, poses, perPose, truth
   assert(views.length >= 20, `${name}: the landmarker found a hand in only ${views.length} of ${poses.length} frames (${misses} missed)`);
   const t0 = performance.now();
   const sol = await solveIntrinsics(
-    views.map(({ landmarks, worldLandmarks }) => ({ landmarks, worldLandmarks })),
+    views.map(({ landmarks, worldLandmarks, image }) => ({ landmarks, worldLandmarks, image })),
     { width: K.width, height: K.height },
   );
   const solveMs = performance.now() - t0;
+  // Control: the same views without their images (MediaPipe's landmarks as they are).
+  const raw = await solveIntrinsics(
+    views.map(({ landmarks, worldLandmarks }) => ({ landmarks, worldLandmarks })),
+    { width: K.width, height: K.height },
+  ).then((r) => `${fmt(((r.fx - K.fx) / K.fx) * 100)} % (fxStd ${fmt((r.fxStd / K.fx) * 100)} %)`, (e) => `threw ${e?.code}`);
   const err = (sol.fx - K.fx) / K.fx;
   const rejected = sol.rejectedViews.map((v) => `${v.index}:${v.reason}`).join(' ') || 'none';
   console.log(
@@ -155,6 +166,7 @@ async function runScenario({ name, K, landmarker, subject, poses, perPose, truth
       `fx ${fmt(sol.fx)} vs ${fmt(K.fx)} -> error ${fmt(err * 100)} %; fy ${fmt(sol.fy)}; ` +
       `fxStd ${fmt(sol.fxStd)} (${fmt((sol.fxStd / K.fx) * 100)} %); cx ${fmt(sol.cx, 1)} cy ${fmt(sol.cy, 1)} ` +
       `(estimated ${sol.principalPointEstimated}); rms ${fmt(sol.rms)} px; solve ${fmt(solveMs, 0)} ms; ` +
+      `landmarks refined on the image ${sol.refinedLandmarks}/21 (without images: ${raw}); ` +
       `handedness ${[...new Set(views.map((v) => v.handedness))].join('/')}`,
   );
   if (truthViews.length) {
@@ -187,7 +199,7 @@ async function runScenario({ name, K, landmarker, subject, poses, perPose, truth
 }
 
 describe('calibration end-to-end: rendered hands -> real HandLandmarker -> solveIntrinsics', function () {
-  this.timeout(170_000);
+  this.timeout(600_000);
   let landmarker;
   let hand;
   let photo;
