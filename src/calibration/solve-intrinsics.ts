@@ -291,6 +291,12 @@ function observedHomography(planeXY: Float64Array, im: Float64Array): number[] |
   return src.length >= 8 ? homography(src, dst, src.length / 2) : null;
 }
 
+/**
+ * Iterations of the first full solve. Fewer (15-30) left the solver equally accurate on the synthetic sets
+ * but stuck on the refined 75 deg photo plane of the e2e test (+11 % instead of -1 %).
+ */
+const FIRST_ITERATIONS = 40;
+
 /** Most views the coarse focal-length profile runs on. */
 const PROFILE_VIEWS = 16;
 
@@ -513,11 +519,11 @@ function solveBundle(
   // Views in the wrong branch of the planar pose ambiguity show up as reprojection errors well above the
   // rest: try their twin pose (before and after the joint solve), and re-solve when one flips.
   resolvePoseAmbiguities(best.state, data, base, suspectViews(best.viewRms));
-  let sol = bundleAdjust(best.state, data, { ...base, maxIterations: 40, covariance: false });
+  let sol = bundleAdjust(best.state, data, { ...base, maxIterations: FIRST_ITERATIONS, covariance: false });
   const suspects = suspectViews(sol.viewRms);
   if (suspects.length) {
     const st = { ...sol.state, poses: sol.state.poses.slice() };
-    if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: 40, covariance: false });
+    if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: FIRST_ITERATIONS, covariance: false });
   }
 
   // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed), so the
