@@ -36,6 +36,12 @@ export default [
     output: { file: 'dist/tracking-worker.js', format: 'iife', sourcemap: true },
   },
   {
+    // The calibration solver for viewer.calibrate(), off the main thread (see src/calibration/solver-client.ts).
+    input: 'src/calibration/worker/solver-worker.ts',
+    plugins: [resolve(), ts(), terser({ ecma: 2022 })],
+    output: { file: 'dist/calibration-worker.js', format: 'iife', sourcemap: true, inlineDynamicImports: true },
+  },
+  {
     input: 'src/standalone.ts',
     plugins: [resolve(), ts(), minify()],
     output: { file: 'dist/truesize-tryon.standalone.js', format: 'es', inlineDynamicImports: true, sourcemap: true },

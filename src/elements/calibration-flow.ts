@@ -24,6 +24,11 @@ export interface CalibrateOptions {
   onProgress?: (progress: CalibrationProgress) => void;
   /** Passed to `solveIntrinsics` (method, thresholds). */
   solver?: SolveIntrinsicsOptions;
+  /**
+   * URL of dist/calibration-worker.js, where the solves run (default: beside the SDK module); null solves on
+   * the main thread. A worker that cannot load falls back to the main thread by itself.
+   */
+  workerUrl?: string | null;
   /** Store the result for this camera (default true). */
   store?: boolean;
 }
@@ -77,10 +82,12 @@ export interface FlowHost {
 
 /** Runs one calibration; resolves with the solution for the source's resolution. */
 export async function runCalibrationFlow(host: FlowHost, options: CalibrateOptions = {}): Promise<CalibrationResult> {
-  const [{ CalibrationCapture: Capture }, { solveIntrinsics }] = await Promise.all([
+  const [{ CalibrationCapture: Capture }, { SolverClient }] = await Promise.all([
     import('../calibration/capture.js'),
-    import('../calibration/solve-intrinsics.js'),
+    import('../calibration/solver-client.js'),
   ]);
+  // Solves run in dist/calibration-worker.js (beside the SDK) so the preview and overlay keep moving.
+  const solver = new SolverClient(options.workerUrl === undefined ? new URL('./calibration-worker.js', import.meta.url).href : options.workerUrl);
   const target = options.targetRelativeStd ?? 0.01;
   const minViews = options.minViews ?? 12;
   const capture: CalibrationCapture = new Capture();
@@ -93,6 +100,7 @@ export async function runCalibrationFlow(host: FlowHost, options: CalibrateOptio
     let lastError: TryOnError | null = null;
     const finish = (error: TryOnError | null, result?: CalibrationResult) => {
       unsubscribe();
+      solver.dispose();
       clearTimeout(timer);
       options.signal?.removeEventListener('abort', onAbort);
       ui.remove();
@@ -142,7 +150,8 @@ export async function runCalibrationFlow(host: FlowHost, options: CalibrateOptio
         solving = true;
         solvedAt = views.length;
         const imageSize = size;
-        solveIntrinsics(views, imageSize, options.solver)
+        solver
+          .solve(views, imageSize, options.solver)
           .then((solution) => {
             const relativeStd = solution.fxStd / solution.fx;
             if (!best || relativeStd < best.relativeStd) best = { ...solution, relativeStd };
