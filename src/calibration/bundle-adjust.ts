@@ -82,6 +82,8 @@ const N = 21;
 
 interface Layout {
   names: string[];
+  /** names as codes for the hot loop: 0 f, 1 fx, 2 fy, 3 cx, 4 cy. */
+  kinds: Int8Array;
   nI: number;
   ng: number;
   shapeOffset: number; // -1 when the shape is fixed
@@ -95,7 +97,8 @@ function layout(o: BundleOptions): Layout {
   }
   if (o.estimatePrincipalPoint) names.push('cx', 'cy');
   const nI = names.length;
-  return { names, nI, ng: nI + (o.estimateShape ? 3 * N : 0), shapeOffset: o.estimateShape ? nI : -1 };
+  const kinds = Int8Array.from(names, (n) => ['f', 'fx', 'fy', 'cx', 'cy'].indexOf(n));
+  return { names, kinds, nI, ng: nI + (o.estimateShape ? 3 * N : 0), shapeOffset: o.estimateShape ? nI : -1 };
 }
 
 function cloneState(s: BundleState): BundleState {
@@ -279,13 +282,13 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
         if (!normal) continue;
         const row0 = 2 * p * cols, row1 = (2 * p + 1) * cols;
         let c = 0;
-        for (const name of lay.names) {
-          if (name === 'f') { J[row0 + c] = xn; J[row1 + c] = yn; }
-          else if (name === 'fx') J[row0 + c] = xn;
-          else if (name === 'fy') J[row1 + c] = yn;
-          else if (name === 'cx') J[row0 + c] = 1;
+        for (; c < nI; c++) {
+          const kind = lay.kinds[c]!;
+          if (kind === 0) { J[row0 + c] = xn; J[row1 + c] = yn; }
+          else if (kind === 1) J[row0 + c] = xn;
+          else if (kind === 2) J[row1 + c] = yn;
+          else if (kind === 3) J[row0 + c] = 1;
           else J[row1 + c] = 1;
-          c++;
         }
         // d(Xc)/d(shape_i) = R.
         for (let q = 0; q < 3; q++) {
@@ -429,36 +432,46 @@ function solveSchur(n: Normal, lay: Layout, lambda: number, reducedOut?: Float64
   const S = Float64Array.from(n.U);
   for (let i = 0; i < ng; i++) S[i * ng + i] = S[i * ng + i]! * (1 + lambda) + 1e-12;
   const rhs = Float64Array.from(n.bg);
+  // Per view, with V = L L^T: Z = L^-1 W (6 x ng) and z = L^-1 bv. Then S -= Z^T Z, rhs -= Z^T z, and
+  // later dp = L^-T (z - Z dg).
   const Ls: Float64Array[] = [];
-  const Ys: Float64Array[] = [];
-  const ybs: Float64Array[] = [];
+  const Zs: Float64Array[] = [];
+  const zs: Float64Array[] = [];
   for (let v = 0; v < views; v++) {
-    const Vd = Float64Array.from(n.V[v]!);
-    for (let i = 0; i < 6; i++) Vd[i * 6 + i] = Vd[i * 6 + i]! * (1 + lambda) + 1e-9;
-    if (!choleskyInPlace(Vd, 6)) return null;
-    Ls.push(Vd);
-    const W = n.W[v]!;
-    // Y = V^-1 W (6 x ng), column by column.
-    const Y = new Float64Array(6 * ng);
-    const col = new Float64Array(6);
-    for (let g = 0; g < ng; g++) {
-      for (let p = 0; p < 6; p++) col[p] = W[p * ng + g]!;
-      choleskySolveInPlace(Vd, 6, col);
-      for (let p = 0; p < 6; p++) Y[p * ng + g] = col[p]!;
+    const L = Float64Array.from(n.V[v]!);
+    for (let i = 0; i < 6; i++) L[i * 6 + i] = L[i * 6 + i]! * (1 + lambda) + 1e-9;
+    if (!choleskyInPlace(L, 6)) return null;
+    Ls.push(L);
+    const Z = Float64Array.from(n.W[v]!);
+    for (let p = 0; p < 6; p++) {
+      const row = p * ng;
+      for (let k = 0; k < p; k++) {
+        const l = L[p * 6 + k]!;
+        if (l === 0) continue;
+        const rk = k * ng;
+        for (let g = 0; g < ng; g++) Z[row + g]! -= l * Z[rk + g]!;
+      }
+      const inv = 1 / L[p * 6 + p]!;
+      for (let g = 0; g < ng; g++) Z[row + g]! *= inv;
     }
-    Ys.push(Y);
-    const yb = Float64Array.from(n.bv[v]!);
-    choleskySolveInPlace(Vd, 6, yb);
-    ybs.push(yb);
+    Zs.push(Z);
+    const z = Float64Array.from(n.bv[v]!);
+    for (let p = 0; p < 6; p++) {
+      let x = z[p]!;
+      for (let k = 0; k < p; k++) x -= L[p * 6 + k]! * z[k]!;
+      z[p] = x / L[p * 6 + p]!;
+    }
+    zs.push(z);
     // Only the lower triangle of S is updated: the Cholesky factorisations below read nothing else.
-    for (let a = 0; a < ng; a++) {
-      for (let p = 0; p < 6; p++) {
-        const wpa = W[p * ng + a]!;
-        if (wpa === 0) continue;
-        rhs[a]! -= wpa * yb[p]!;
-        const row = p * ng;
+    for (let p = 0; p < 6; p++) {
+      const row = p * ng;
+      const zp = z[p]!;
+      for (let a = 0; a < ng; a++) {
+        const za = Z[row + a]!;
+        if (za === 0) continue;
+        rhs[a]! -= za * zp;
         const base = a * ng;
-        for (let b = 0; b <= a; b++) S[base + b]! -= wpa * Y[row + b]!;
+        for (let b = 0; b <= a; b++) S[base + b]! -= za * Z[row + b]!;
       }
     }
   }
@@ -467,17 +480,24 @@ function solveSchur(n: Normal, lay: Layout, lambda: number, reducedOut?: Float64
   choleskySolveInPlace(S, ng, rhs);
   const step = new Float64Array(ng + 6 * views);
   step.set(rhs, 0);
+  const t = new Float64Array(6);
   for (let v = 0; v < views; v++) {
-    const W = n.W[v]!;
-    const Y = Ys[v]!;
-    const yb = ybs[v]!;
+    const L = Ls[v]!;
+    const Z = Zs[v]!;
+    const z = zs[v]!;
     for (let p = 0; p < 6; p++) {
-      // dp = V^-1 (bv - W dg) = yb - Y dg
-      let s = yb[p]!;
-      for (let g = 0; g < ng; g++) s -= Y[p * ng + g]! * rhs[g]!;
-      step[ng + v * 6 + p] = s;
+      let x = z[p]!;
+      const row = p * ng;
+      for (let g = 0; g < ng; g++) x -= Z[row + g]! * rhs[g]!;
+      t[p] = x;
     }
-    void W;
+    // Back substitution with L^T.
+    for (let p = 5; p >= 0; p--) {
+      let x = t[p]!;
+      for (let k = p + 1; k < 6; k++) x -= L[k * 6 + p]! * t[k]!;
+      t[p] = x / L[p * 6 + p]!;
+    }
+    for (let p = 0; p < 6; p++) step[ng + v * 6 + p] = t[p]!;
   }
   return step;
 }

@@ -523,7 +523,7 @@ function solveBundle(
   const suspects = suspectViews(sol.viewRms);
   if (suspects.length) {
     const st = { ...sol.state, poses: sol.state.poses.slice() };
-    if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: FIRST_ITERATIONS, covariance: false });
+    if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: 20, covariance: false });
   }
 
   // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed), so the
