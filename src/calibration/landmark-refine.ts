@@ -146,17 +146,18 @@ export function refineLandmarks(observed: readonly Float64Array[], images: reado
   // Work at the pyramid level where the hand is about 60-120 px from wrist to middle knuckle: texture is
   // then measured at a comparable scale whatever the camera resolution (a magnified, soft image has weak
   // per-pixel gradients) and the search stays small.
-  const ref0 = observed[chooseReference(observed)]!;
+  const ref = chooseReference(observed);
+  const ref0 = observed[ref]!;
   const span0 = Math.hypot(ref0[18]! - ref0[0]!, ref0[19]! - ref0[1]!);
   // Images may come downsampled already (GrayImage.scale): never work finer than the coarsest of them.
   const have = images.map((img) => Math.round(Math.log2(img.scale ?? 1)));
   let level = Math.max(0, ...have);
   while (span0 / 2 ** level > 120 && level < 3) level++;
-  if (level === 0) return refineAtLevel(observed, images, options);
+  if (level === 0) return refineAtLevel(observed, images, options, ref);
   const k = 2 ** level;
   // Level coordinates of a frame pixel position (pixel-centre convention): (u + 0.5) / k - 0.5.
   const toLevel = (a: Float64Array) => Float64Array.from(a, (u) => (u + 0.5) / k - 0.5);
-  const r = refineAtLevel(observed.map(toLevel), images.map((img, v) => downsample(img, level - have[v]!)), options);
+  const r = refineAtLevel(observed.map(toLevel), images.map((img, v) => downsample(img, level - have[v]!)), options, ref);
   return { ...r, image: r.image.map((a) => Float64Array.from(a, (u) => (u + 0.5) * k - 0.5)) };
 }
 
@@ -181,13 +182,13 @@ export function downsample(img: GrayImage, times: number): GrayImage {
   return cur;
 }
 
-function refineAtLevel(observed: readonly Float64Array[], images: readonly GrayImage[], options: RefineOptions): RefineResult {
+/** `ref`: the reference view (chosen once by the caller; the choice does not depend on the level). */
+function refineAtLevel(observed: readonly Float64Array[], images: readonly GrayImage[], options: RefineOptions, ref: number): RefineResult {
   const minCorr = options.minCorrelation ?? 0.8;
   const minTex = options.minTexture ?? 0.2;
   const minRate = options.minMatchRate ?? 0.6;
   const maxAnisotropy = options.maxAnisotropy ?? 2;
   const views = observed.length;
-  const ref = chooseReference(observed);
   const refObs = observed[ref]!;
   const refImg = images[ref]!;
   // Patch size from the hand's size in the reference view (wrist to middle MCP).

@@ -462,7 +462,7 @@ function solveBundle(
     planeXY[i * 2] = shape[i * 3]!;
     planeXY[i * 2 + 1] = shape[i * 3 + 1]!;
   }
-  let hs = imgs.map((im) => observedHomography(planeXY, im));
+  const hs = imgs.map((im) => observedHomography(planeXY, im));
   if (hs.some((h) => !h)) throw new TryOnError('calibration-degenerate', 'A view has collinear landmarks: keep the hand open.');
 
   const initAt = (f: number, hsNow: number[][], viewIndex?: readonly number[]): BundleState => ({
@@ -514,7 +514,7 @@ function solveBundle(
     }
   }
   if (!Number.isFinite(bestF)) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
-  let best = bundleAdjust(initAt(bestF, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
+  const best = bundleAdjust(initAt(bestF, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
   // Re-solves below start from a converged state: capped to keep the worst case fast.
   // Views in the wrong branch of the planar pose ambiguity show up as reprojection errors well above the
   // rest: try their twin pose (before and after the joint solve), and re-solve when one flips.
@@ -556,7 +556,6 @@ function solveBundle(
       idx = idx.filter((_, j) => keep[j]);
       if (idx.length < minViews) throw degenerateTooFew(idx.length, minViews, rejected);
       imgs = imgs.filter((_, j) => keep[j]);
-      hs = hs.filter((_, j) => keep[j]);
       rots = rots.filter((_, j) => keep[j]);
       data = { image: imgs, shapePrior: shape, rotationPrior: rots, articulation };
       sol = { ...sol, state: { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) } };
