@@ -12,7 +12,7 @@
  * whitened residual handles mislabelled landmarks.
  */
 import type { ArticulationGroup } from './articulation.js';
-import { choleskyInPlace, choleskySolveInPlace, mat3Mul, mat3Transpose, rodrigues, rotationToRodrigues, type Mat3, type V3 } from './linalg.js';
+import { choleskyInPlace, choleskySolveInPlace, mat3Mul, mat3Transpose, rodrigues, rotationToRodrigues, spdInverse, type Mat3, type V3 } from './linalg.js';
 
 export interface BundleState {
   fx: number;
@@ -583,6 +583,27 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
   }
   const { viewRms, rms } = reprojection(s, data);
   return { state: s, cost, iterations: it, intrinsicsCov, intrinsicsNames: lay.names, sigma2, viewRms, rms };
+}
+
+/**
+ * Mean per-axis variance (rad^2) of the view rotations at `s`, each conditional on the shared unknowns (the
+ * inverse of its 6 x 6 pose information block, rotation part). It underestimates the marginal variance, so
+ * what it is subtracted from stays on the safe (larger) side.
+ */
+export function meanRotationVariance(s: BundleState, data: BundleData, o: BundleOptions): number {
+  const lay = layout(o);
+  const views = s.poses.length;
+  const wh = new Float64Array(views * groupsOf(data).length * WS);
+  if (!computeWhitening(s, data, o, wh)) return NaN;
+  const normal = newNormal(lay, views);
+  if (!Number.isFinite(evaluate(s, data, o, lay, wh, normal))) return NaN;
+  let sum = 0;
+  for (const V of normal.V) {
+    const inv = spdInverse(V, 6);
+    if (!inv) return NaN;
+    sum += (inv[0]! + inv[7]! + inv[14]!) / 3;
+  }
+  return sum / Math.max(1, views);
 }
 
 /** Per-view and overall RMS reprojection error (px) of the rigid shape. */

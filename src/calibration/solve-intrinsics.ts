@@ -9,7 +9,7 @@ import { TryOnError } from '../core/errors.js';
 import type { Vec2, Vec3 } from '../math/types.js';
 import { articulationGroups } from './articulation.js';
 import { refineLandmarks, type GrayImage } from './landmark-refine.js';
-import { bundleAdjust, estimateNoiseModel, resolvePoseAmbiguities, type BundleData, type BundleOptions, type BundleState } from './bundle-adjust.js';
+import { bundleAdjust, estimateNoiseModel, meanRotationVariance, resolvePoseAmbiguities, type BundleData, type BundleOptions, type BundleState } from './bundle-adjust.js';
 import {
   allFinite,
   DEFAULT_OPENNESS_THRESHOLD,
@@ -81,6 +81,12 @@ export interface IntrinsicsSolution {
   principalPointEstimated: boolean;
   /** 'bundle' with images: how many of the 21 landmarks were followed on the image and used (0 = none, MediaPipe's points used). */
   refinedLandmarks: number;
+  /**
+   * 'bundle': std (deg, per axis) of the prior tying each view's rotation to the tracker's that the final
+   * solve used: estimated from the data by default, 0 when it was switched off (the tracker's orientations
+   * disagreed with the images); 0 for 'planar'.
+   */
+  rotationPriorDeg: number;
 }
 
 export interface SolveIntrinsicsOptions {
@@ -253,6 +259,11 @@ function meanShape(worldMm: readonly Float64Array[]): { shape: Float64Array; rot
  * can absorb, so the prior is switched off rather than widened.
  */
 const ROTATION_PRIOR_CHECK = 2;
+/**
+ * Narrowest width (deg per axis) the data may give the rotation prior: a floor against an estimate that comes
+ * out near zero by chance (it is a difference of two variances).
+ */
+const ROTATION_PRIOR_MIN_DEG = 1.5;
 
 /** Per-axis RMS angle (deg) between the solved view rotations and the tracker's (prior) rotations. */
 export function rotationDisagreementDeg(state: BundleState, priors: readonly Mat3[]): number {
@@ -399,6 +410,7 @@ async function solvePlanar(
     method: 'planar',
     principalPointEstimated: !fix,
     refinedLandmarks: 0,
+    rotationPriorDeg: 0,
   };
 }
 
@@ -542,7 +554,16 @@ function solveBundle(
   // (MediaPipe reports too little tilt on strongly tilted or flat hands): a prior that tight then drags
   // the tilt, and with it f. Only when the disagreement is within the prior's reach is it switched on
   // (widening it does not remove a bias).
-  if (priorLater && rotationDisagreementDeg(sol.state, rots) <= rotationPriorDeg * ROTATION_PRIOR_CHECK) base.rotationPriorDeg = rotationPriorDeg;
+  if (priorLater) {
+    const dis = rotationDisagreementDeg(sol.state, rots);
+    if (dis <= rotationPriorDeg * ROTATION_PRIOR_CHECK) {
+      // Its width, from the same disagreement: what the tracker's own orientation error must be, given
+      // the solve's share of it (method of moments), between ROTATION_PRIOR_MIN_DEG and the default.
+      const solveVar = meanRotationVariance(sol.state, data, base) / (DEG * DEG);
+      const tracker = Math.sqrt(Math.max(0, dis * dis - (Number.isFinite(solveVar) ? solveVar : 0)));
+      base.rotationPriorDeg = Math.min(rotationPriorDeg, Math.max(ROTATION_PRIOR_MIN_DEG, tracker));
+    }
+  }
   sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25, covariance: false });
 
   // Outlier views: reprojection RMS far above the median.
@@ -597,5 +618,6 @@ function solveBundle(
     method: 'bundle',
     principalPointEstimated: ppEstimated,
     refinedLandmarks: refinedCount,
+    rotationPriorDeg: base.rotationPriorDeg ?? 0,
   };
 }

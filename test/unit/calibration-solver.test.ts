@@ -84,6 +84,24 @@ describe('solveIntrinsics (bundle)', () => {
     expect(e.message).toMatch(/[Tt]ilt/);
   });
 
+  it('sizes the rotation prior from the data: narrow for a good tracker, off for a wrong one', async () => {
+    // worldRotationNoiseDeg: each frame's tracker orientation off by that angle about a random axis.
+    const width = async (seed: number, rot: number, options = {}) => {
+      const set = syntheticCalibrationSet({ seed, worldRotationNoiseDeg: rot });
+      return (await solveIntrinsics(set.views, set.imageSize, options)).rotationPriorDeg;
+    };
+    for (const seed of [3, 12]) {
+      const good = await width(seed, 1);
+      const fair = await width(seed, 7);
+      expect(good).toBeLessThan(3);
+      expect(good).toBeGreaterThanOrEqual(1.5);
+      expect(fair).toBeGreaterThan(good + 1);
+      expect(fair).toBeLessThanOrEqual(5);
+      expect(await width(seed, 25)).toBe(0); // 14 deg per axis: the prior is switched off
+    }
+    expect(await width(3, 1, { rotationPriorDeg: 4 })).toBe(4); // given explicitly: used as is
+  });
+
   it('rejects a bad image size as invalid-argument', async () => {
     const e = await rejection(solveIntrinsics([], { width: 0, height: 480 }));
     expect(e.code).toBe('invalid-argument');
