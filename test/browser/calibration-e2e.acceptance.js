@@ -3,13 +3,14 @@
 //
 // End-to-end acceptance test of the intrinsics calibration with real MediaPipe: three.js (SwiftShader) renders
 // (a) the rigged WebXR generic hand (../shared/media/hand3d), posed by forward kinematics as an open hand
-// with small random finger flex and spread, and (b) a real open-palm photo (../shared/media/hands) as a
-// textured plane, each at 96 tilted poses (20-45 deg in directions sweeping the circle, plus roll; the
-// capture flow keeps up to 120 views) at 25-50 cm in front of a blurred room backdrop, through a camera
-// whose projection is a known K. The real HandLandmarker (tasks-vision 1.2.3, full model, CPU) runs on the
-// rendered pixels; its image landmarks, world landmarks and a grey crop around the hand (as the tracking
-// worker gives viewer.calibrate()) go to solveIntrinsics (method 'bundle', defaults), which follows the
-// landmarks on the crops where the subject has texture.
+// with small random finger flex and spread, in a plain skin-coloured material, (b) the same rigged hand
+// wearing the real palm photo as its skin (same poses and articulation, so only the surface differs), and
+// (c) a real open-palm photo (../shared/media/hands) as a textured plane, each at 96 tilted poses (20-45 deg
+// in directions sweeping the circle, plus roll; the capture flow keeps up to 120 views) at 25-50 cm in
+// front of a blurred room backdrop, through a camera whose projection is a known K. The real HandLandmarker
+// (tasks-vision 1.2.3, full model, CPU) runs on the rendered pixels; its image landmarks, world landmarks
+// and a grey crop around the hand (as the tracking worker gives viewer.calibrate()) go to solveIntrinsics
+// (method 'bundle', defaults), which follows the landmarks on the crops where it can match them.
 // Asserted: |fx - fxTrue| / fxTrue < 3 % for each scenario, at two lenses (640x480 fx 600, ~56 deg HFOV;
 // 1280x720 ~75 deg HFOV). A first test checks the camera: three's projection equals OpenCV's formula, in
 // maths and in rendered pixels.
@@ -17,9 +18,10 @@
 // Each scenario also logs controls (not asserted) from the same frames: the solve without the crops, on the
 // true projections of the subject's joints with MediaPipe's world landmarks, and on the true projections
 // with the true 3D points (perfect data). They separate what the solver does from what the tracker gives it.
-// Status (2026-12-14): rigged hand -2.55 % / +3.02 % (the second misses; the hand has no texture, so only
-// MediaPipe's points are used), photo plane -1.52 % / +1.59 % (landmarks followed on the image; without the
-// crops +245 % / +212 %).
+// Status (2026-12-14): plain rigged hand -2.55 % / +3.02 % (the second misses by 0.02 points; nothing to
+// follow on the image, so MediaPipe's points are used), skinned rigged hand -2.69 % / +1.84 % (the patch
+// matching does not hold on the lit, articulated hand either: MediaPipe's points), photo plane -1.52 % /
+// +1.59 % (landmarks followed on the image; without the crops +245 % / +212 %).
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadImage, toImageData } from './helpers/images.js';
@@ -202,6 +204,7 @@ describe('calibration end-to-end: rendered hands -> real HandLandmarker -> solve
   this.timeout(600_000);
   let landmarker;
   let hand;
+  let skinnedHand;
   let photo;
 
   before(async function () {
@@ -209,6 +212,11 @@ describe('calibration end-to-end: rendered hands -> real HandLandmarker -> solve
     landmarker = await createHandLandmarker();
     hand = await loadRiggedHand();
     photo = await loadImage(PHOTO);
+    // The same rigged hand dressed in the palm photo (UVs by a thin-plate spline from its joints onto the
+    // photo's landmarks): skin texture on an articulated, non-planar hand.
+    const found = detectView(landmarker, toImageData(photo));
+    assert(found, 'no hand in the source photo');
+    skinnedHand = await loadRiggedHand(undefined, { skin: { image: photo, landmarks: found.landmarks, joints: MP_JOINTS } });
   });
 
   after(() => landmarker?.close());
@@ -250,23 +258,28 @@ describe('calibration end-to-end: rendered hands -> real HandLandmarker -> solve
     }
   });
 
-  for (const [label, K, seed] of [
-    ['rigged 3D hand, 56 deg lens', K_640, 11],
-    ['rigged 3D hand, 75 deg lens', K_1280, 12],
+  // The skinned scenarios reuse the plain ones' seeds: the same poses and finger articulation, so the two
+  // differ only in the hand's surface.
+  for (const [label, K, seed, skinned] of [
+    ['rigged 3D hand, 56 deg lens', K_640, 11, false],
+    ['rigged 3D hand, 75 deg lens', K_1280, 12, false],
+    ['rigged 3D hand in the palm photo\'s skin, 56 deg lens', K_640, 11, true],
+    ['rigged 3D hand in the palm photo\'s skin, 75 deg lens', K_1280, 12, true],
   ]) {
     it(`${label}: fx within 3 %`, async () => {
-      const poses = tiltedPoses({ n: POSES, seed, K, extent: hand.canonicalExtent, depthRange: [0.25, 0.5], marginPx: 16 });
+      const rig = skinned ? skinnedHand : hand;
+      const poses = tiltedPoses({ n: POSES, seed, K, extent: rig.canonicalExtent, depthRange: [0.25, 0.5], marginPx: 16 });
       const rand = mulberry32(seed * 977);
       await runScenario({
         name: label,
         K,
         landmarker,
-        subject: hand,
+        subject: rig,
         poses,
-        perPose: () => hand.setArticulation(openHandArticulation(rand)),
+        perPose: () => rig.setArticulation(openHandArticulation(rand)),
         truth: () => {
-          const joints = hand.jointsCanonical();
-          return MP_JOINTS.map((n) => withCam(K, joints.get(n).applyMatrix4(hand.object.matrixWorld)));
+          const joints = rig.jointsCanonical();
+          return MP_JOINTS.map((n) => withCam(K, joints.get(n).applyMatrix4(rig.object.matrixWorld)));
         },
       });
     });

@@ -159,7 +159,7 @@ const FINGERS = {
  * `object` is a Group in the canonical frame: origin at the centroid of the rest joints, +Y from the wrist
  * to the middle MCP, +Z the palm normal (palm towards +Z), so a zero pose shows the palm to the camera.
  */
-export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082 } = {}) {
+export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082, skin = null } = {}) {
   const gltf = await new GLTFLoader().loadAsync(url);
   let mesh = null;
   gltf.scene.traverse((o) => {
@@ -251,10 +251,80 @@ export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082 } = {}) 
   }
 
   setArticulation(null);
+  if (skin) wearSkin(mesh, bones, skin);
   // Extent for pose checks: the joints plus the finger tips pushed 1.5 cm outwards (skin around the bones).
   const joints = jointsCanonical();
   const canonicalExtent = [...joints.values()].map((p) => p.clone().multiplyScalar(1.12));
   return { object, mesh, bones, setPose, setArticulation, jointsCanonical, canonicalExtent };
+}
+
+/**
+ * Dresses the rigged hand in a real hand photo: `skin` = { image, landmarks (21 MediaPipe points in the
+ * photo, px), joints (the 21 joint names in MediaPipe's order) }. New UVs: a thin-plate spline, fitted from
+ * the rest joints (palm plane, x y) to the photo's landmarks, maps every rest vertex into the photo, so the
+ * palm's creases and skin lie where they belong and stay fixed to the surface as the hand moves (the back
+ * of the hand shows the same picture). Lit like the plain material.
+ */
+function wearSkin(mesh, bones, { image, landmarks, joints }) {
+  // Called with the hand at rest and `object` at the origin, so world coordinates are the canonical frame
+  // (x, y in the palm plane, the photo's up along +y).
+  const src = joints.map((name) => bones.get(name).getWorldPosition(new THREE.Vector3()));
+  const tps = thinPlateSpline(src.map((p) => [p.x, p.y]), landmarks.map((p) => [p.x, p.y]));
+  const pos = mesh.geometry.attributes.position;
+  const uv = new Float32Array(pos.count * 2);
+  const v = new THREE.Vector3();
+  for (let i = 0; i < pos.count; i++) {
+    v.fromBufferAttribute(pos, i).applyMatrix4(mesh.matrixWorld);
+    const [px, py] = tps(v.x, v.y);
+    uv[i * 2] = px / image.width;
+    uv[i * 2 + 1] = 1 - py / image.height;
+  }
+  mesh.geometry.setAttribute('uv', new THREE.BufferAttribute(uv, 2));
+  const tex = new THREE.Texture(image);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  tex.anisotropy = 4;
+  tex.needsUpdate = true;
+  mesh.material = new THREE.MeshStandardMaterial({ map: tex, roughness: 0.62, metalness: 0 });
+}
+
+/** 2D thin-plate spline through control points a[i] -> b[i] (arrays of [x, y]); returns (x, y) -> [x', y']. */
+function thinPlateSpline(a, b) {
+  const n = a.length;
+  const m = n + 3;
+  const U = (r2) => (r2 > 0 ? r2 * Math.log(r2) * 0.5 : 0);
+  const A = Array.from({ length: m }, () => new Array(m).fill(0));
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j < n; j++) A[i][j] = U((a[i][0] - a[j][0]) ** 2 + (a[i][1] - a[j][1]) ** 2);
+    A[i][n] = A[n][i] = 1;
+    A[i][n + 1] = A[n + 1][i] = a[i][0];
+    A[i][n + 2] = A[n + 2][i] = a[i][1];
+  }
+  const solve = (rhs) => {
+    const M = A.map((row, i) => [...row, rhs[i]]);
+    for (let c = 0; c < m; c++) {
+      let p = c;
+      for (let r = c + 1; r < m; r++) if (Math.abs(M[r][c]) > Math.abs(M[p][c])) p = r;
+      [M[c], M[p]] = [M[p], M[c]];
+      for (let r = 0; r < m; r++) {
+        if (r === c) continue;
+        const f = M[r][c] / M[c][c];
+        for (let k = c; k <= m; k++) M[r][k] -= f * M[c][k];
+      }
+    }
+    return M.map((row, i) => row[m] / row[i]);
+  };
+  const wx = solve([...b.map((p) => p[0]), 0, 0, 0]);
+  const wy = solve([...b.map((p) => p[1]), 0, 0, 0]);
+  return (x, y) => {
+    let u = wx[n] + wx[n + 1] * x + wx[n + 2] * y;
+    let w = wy[n] + wy[n + 1] * x + wy[n + 2] * y;
+    for (let i = 0; i < n; i++) {
+      const k = U((x - a[i][0]) ** 2 + (y - a[i][1]) ** 2);
+      u += wx[i] * k;
+      w += wy[i] * k;
+    }
+    return [u, w];
+  };
 }
 
 /**
