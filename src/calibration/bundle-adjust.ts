@@ -66,7 +66,10 @@ export interface BundleResult {
   /** Robust cost (data + prior), at the last linearisation's whitening. */
   cost: number;
   iterations: number;
-  /** Covariance of [intrinsics...] (free ones, in the order fx|f, fy, cx, cy), scaled by the residual variance. */
+  /**
+   * Covariance of [intrinsics...] (free ones, in the order fx|f, fy, cx, cy): the model-based one (scaled by
+   * the residual variance) or the cluster-robust one (views as clusters), whichever gives f the larger variance.
+   */
   intrinsicsCov: Float64Array | null;
   /** Names of the free intrinsics, in the order of intrinsicsCov. */
   intrinsicsNames: string[];
@@ -228,6 +231,8 @@ interface Normal {
   V: Float64Array[]; // per view 36
   W: Float64Array[]; // per view 6 x ng
   bv: Float64Array[]; // per view 6
+  /** Per view, its data's share of bg (ng): the cluster scores of the robust covariance. */
+  bgv: Float64Array[];
   cost: number;
   sumWE2: number;
   count: number;
@@ -257,6 +262,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
     const V = normal?.V[v];
     const W = normal?.W[v];
     const bv = normal?.bv[v];
+    const bgv = normal?.bgv[v];
     for (let gi = 0; gi < groups.length; gi++) {
       const g = groups[gi]!;
       const k = g.points.length;
@@ -340,6 +346,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
           const jp = J[row + p]! * w;
           if (jp === 0) continue;
           bg[gp]! -= J[row + p]! * we;
+          bgv![gp]! -= J[row + p]! * we;
           for (let q = 0; q < po; q++) {
             const gq = gIdx[q]!;
             if (gq >= 0) U[gp * ng + gq]! += jp * J[row + q]!;
@@ -408,6 +415,7 @@ function newNormal(lay: Layout, views: number): Normal {
     V: Array.from({ length: views }, () => new Float64Array(36)),
     W: Array.from({ length: views }, () => new Float64Array(6 * lay.ng)),
     bv: Array.from({ length: views }, () => new Float64Array(6)),
+    bgv: Array.from({ length: views }, () => new Float64Array(lay.ng)),
     cost: 0,
     sumWE2: 0,
     count: 0,
@@ -420,6 +428,36 @@ function resetNormal(n: Normal): void {
   for (const a of n.V) a.fill(0);
   for (const a of n.W) a.fill(0);
   for (const a of n.bv) a.fill(0);
+  for (const a of n.bgv) a.fill(0);
+}
+
+/**
+ * Per-view scores of the global unknowns with the view's pose eliminated: s_v = g_v - W_v^T V_v^-1 b_v
+ * (g_v: the view's share of the globals' gradient, b_v its pose gradient), at the undamped solution.
+ * Their spread is what the views really say about the globals, errors correlated within a view included.
+ */
+function viewScores(n: Normal, lay: Layout): Float64Array[] | null {
+  const ng = lay.ng;
+  const out: Float64Array[] = [];
+  const L = new Float64Array(36);
+  const y = new Float64Array(6);
+  for (let v = 0; v < n.V.length; v++) {
+    L.set(n.V[v]!);
+    for (let i = 0; i < 6; i++) L[i * 6 + i]! += 1e-9;
+    if (!choleskyInPlace(L, 6)) return null;
+    // y = V^-1 b (two triangular solves), then s = g - W^T y.
+    y.set(n.bv[v]!);
+    choleskySolveInPlace(L, 6, y);
+    const sv = Float64Array.from(n.bgv[v]!);
+    const W = n.W[v]!;
+    for (let p = 0; p < 6; p++) {
+      const yp = y[p]!;
+      if (yp === 0) continue;
+      for (let g = 0; g < ng; g++) sv[g]! -= W[p * ng + g]! * yp;
+    }
+    out.push(sv);
+  }
+  return out;
 }
 
 /**
@@ -571,13 +609,38 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
     sigma2 = normal.count > nParams ? normal.sumWE2 / (normal.count - nParams) : 1;
     const red = new Float64Array(lay.ng * lay.ng);
     if (Number.isFinite(cost) && solveSchur(normal, lay, 0, red) && choleskyInPlace(red, lay.ng)) {
-      intrinsicsCov = new Float64Array(lay.nI * lay.nI);
-      const col = new Float64Array(lay.ng);
-      for (let b = 0; b < lay.nI; b++) {
-        col.fill(0);
+      const nI = lay.nI;
+      intrinsicsCov = new Float64Array(nI * nI);
+      const cols: Float64Array[] = [];
+      for (let b = 0; b < nI; b++) {
+        const col = new Float64Array(lay.ng);
         col[b] = 1;
         choleskySolveInPlace(red, lay.ng, col);
-        for (let a = 0; a < lay.nI; a++) intrinsicsCov[a * lay.nI + b] = col[a]! * sigma2;
+        cols.push(col);
+        for (let a = 0; a < nI; a++) intrinsicsCov[a * nI + b] = col[a]! * sigma2;
+      }
+      // Cluster-robust (sandwich) covariance, clusters = views: H^-1 (sum_v s_v s_v^T) H^-1. A tracker's
+      // errors are correlated within a frame (a whole finger or palm off together), which the model-based
+      // covariance counts as independent evidence; on real MediaPipe views it was 1.6x too confident (by
+      // bootstrap). On the synthetic sets (independent noise) the two agree on average, but the sandwich
+      // is noisy with few views, so whichever says f is less certain is reported: the capture flow stops
+      // on fxStd, and stopping early is the worse mistake.
+      const scores = views > 1 ? viewScores(normal, lay) : null;
+      if (scores) {
+        const sand = new Float64Array(nI * nI);
+        const proj = new Float64Array(nI);
+        for (const sv of scores) {
+          for (let a = 0; a < nI; a++) {
+            let x = 0;
+            const col = cols[a]!;
+            for (let g = 0; g < lay.ng; g++) x += col[g]! * sv[g]!;
+            proj[a] = x;
+          }
+          for (let a = 0; a < nI; a++) for (let b = 0; b < nI; b++) sand[a * nI + b]! += proj[a]! * proj[b]!;
+        }
+        // Small-sample correction (CR1): clusters / (clusters - 1) x observations / (observations - parameters).
+        const corr = (views / (views - 1)) * (normal.count > nParams ? normal.count / (normal.count - nParams) : 1);
+        if (sand[0]! * corr > intrinsicsCov[0]!) for (let k = 0; k < nI * nI; k++) intrinsicsCov[k] = sand[k]! * corr;
       }
     }
   }

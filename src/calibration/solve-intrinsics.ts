@@ -71,7 +71,10 @@ export interface IntrinsicsSolution {
   distortion: number[];
   /** RMS reprojection error, px (for 'bundle': of the shared rigid shape, articulation included in the error). */
   rms: number;
-  /** Standard deviation of fx, px, from the Jacobian at the solution. */
+  /**
+   * Standard deviation of fx, px, at the solution: from the Jacobian, or from the spread of the views'
+   * evidence (cluster-robust) when that is larger (a tracker's errors are correlated within a frame).
+   */
   fxStd: number;
   /** Number of views used by the final solve. */
   usedViews: number;

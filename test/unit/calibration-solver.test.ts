@@ -102,6 +102,40 @@ describe('solveIntrinsics (bundle)', () => {
     expect(await width(3, 1, { rotationPriorDeg: 4 })).toBe(4); // given explicitly: used as is
   });
 
+  it('fxStd holds when the tracker errs coherently within a frame (cluster-robust covariance)', async () => {
+    // Each frame's landmarks get a random keystone (a projective stretch about their centroid, as a tracker
+    // that misjudges the whole hand's foreshortening at once): errors correlated within the frame, and
+    // along what f explains. Counting every landmark as independent evidence, the model-based fxStd is
+    // then about half what it should be.
+    const z: number[] = [];
+    for (let seed = 1; seed <= 14; seed++) {
+      const set = syntheticCalibrationSet({ seed, pixelNoise: 1 });
+      let state = seed * 7 + 1;
+      const rand = () => ((state = (state * 16807) % 2147483647) / 2147483647);
+      const views = set.views.map((v) => {
+        const cx = v.landmarks.reduce((a, p) => a + p.x, 0) / v.landmarks.length;
+        const cy = v.landmarks.reduce((a, p) => a + p.y, 0) / v.landmarks.length;
+        const size = Math.max(...v.landmarks.map((p) => Math.hypot(p.x - cx, p.y - cy)));
+        const th = rand() * 2 * Math.PI;
+        const k = 0.2 * (rand() - 0.5); // up to +/- 10 % at the hand's edge
+        const ux = Math.cos(th), uy = Math.sin(th);
+        return {
+          ...v,
+          landmarks: v.landmarks.map((p) => {
+            const d = ((p.x - cx) * ux + (p.y - cy) * uy) / size; // -1..1 along the axis
+            const w = 1 + k * d;
+            return { x: cx + (p.x - cx) * w, y: cy + (p.y - cy) * w };
+          }),
+        };
+      });
+      const r = await solveIntrinsics(views, set.imageSize);
+      z.push((r.fx - set.truth.fx) / r.fxStd);
+    }
+    const rmsZ = Math.sqrt(z.reduce((a, b) => a + b * b, 0) / z.length);
+    // Measured: 0.96 (the model-based covariance alone: 2.10).
+    expect(rmsZ).toBeLessThan(1.4);
+  });
+
   it('rejects a bad image size as invalid-argument', async () => {
     const e = await rejection(solveIntrinsics([], { width: 0, height: 480 }));
     expect(e.code).toBe('invalid-argument');
