@@ -81,7 +81,8 @@ export interface BundleResult {
   rms: number;
 }
 
-const N = 21;
+/** Points of a state: 21 hand landmarks, plus any extra surface points the caller tracks (palm points). */
+const pointsOf = (s: { shape: Float64Array }): number => s.shape.length / 3;
 
 interface Layout {
   names: string[];
@@ -92,7 +93,7 @@ interface Layout {
   shapeOffset: number; // -1 when the shape is fixed
 }
 
-function layout(o: BundleOptions): Layout {
+function layout(o: BundleOptions, n: number): Layout {
   const names: string[] = [];
   if (o.estimateFocal) {
     if (o.shareFocal) names.push('f');
@@ -101,7 +102,7 @@ function layout(o: BundleOptions): Layout {
   if (o.estimatePrincipalPoint) names.push('cx', 'cy');
   const nI = names.length;
   const kinds = Int8Array.from(names, (n) => ['f', 'fx', 'fy', 'cx', 'cy'].indexOf(n));
-  return { names, kinds, nI, ng: nI + (o.estimateShape ? 3 * N : 0), shapeOffset: o.estimateShape ? nI : -1 };
+  return { names, kinds, nI, ng: nI + (o.estimateShape ? 3 * n : 0), shapeOffset: o.estimateShape ? nI : -1 };
 }
 
 function cloneState(s: BundleState): BundleState {
@@ -115,9 +116,15 @@ function cloneState(s: BundleState): BundleState {
   };
 }
 
-/** The groups of the default model: every landmark alone, no joint term (independent articulation). */
-const SINGLETONS: ArticulationGroup[] = Array.from({ length: N }, (_, i) => ({ points: [i], basis: new Float64Array(0), m: 0 }));
-const groupsOf = (data: BundleData): readonly ArticulationGroup[] => data.articulation ?? SINGLETONS;
+/** The groups of the default model: every point alone, no joint term (independent articulation). */
+const singletons = new Map<number, ArticulationGroup[]>();
+const groupsOf = (data: BundleData): readonly ArticulationGroup[] => {
+  if (data.articulation) return data.articulation;
+  const n = data.shapePrior.length / 3;
+  let g = singletons.get(n);
+  if (!g) singletons.set(n, (g = Array.from({ length: n }, (_, i) => ({ points: [i], basis: new Float64Array(0), m: 0 }))));
+  return g;
+};
 /** Stride of one (view, group) factor in the whitening array: up to 6 x 6. */
 const WS = 36;
 
@@ -143,7 +150,7 @@ function camPoint(s: BundleState, r: Mat3, t: V3, i: number, out: Float64Array):
  * Image-space articulation covariance of one group in one view (d x d, d = 2 * points), without the pixel
  * noise: per point a_i^2 Jp Jp^T (isotropic term) plus G G^T with G = Jp R B (joint term).
  */
-function groupCovariance(s: BundleState, r: Mat3, t: V3, g: ArticulationGroup, o: BundleOptions, out: Float64Array, cp: Float64Array): boolean {
+function groupCovariance(s: BundleState, r: Mat3, t: V3, g: ArticulationGroup, o: BundleOptions, out: Float64Array, cp: Float64Array, obs?: Float64Array): boolean {
   const k = g.points.length;
   const d = 2 * k;
   out.fill(0, 0, d * d);
@@ -151,7 +158,11 @@ function groupCovariance(s: BundleState, r: Mat3, t: V3, g: ArticulationGroup, o
   const G = g.m ? scratchG : null;
   for (let p = 0; p < k; p++) {
     const i = g.points[p]!;
-    if (!camPoint(s, r, t, i, cp)) return false;
+    if (!camPoint(s, r, t, i, cp)) {
+      // A point this view does not observe may sit anywhere (its variance is made huge anyway).
+      if (obs && Number.isNaN(obs[i * 2]!)) continue;
+      return false;
+    }
     const j00 = cp[6]!, j02 = cp[7]!, j11 = cp[8]!, j12 = cp[9]!;
     const a2 = o.articulationMm[i]! * o.articulationMm[i]!;
     const r0 = 2 * p, r1 = 2 * p + 1;
@@ -210,7 +221,7 @@ function computeWhitening(s: BundleState, data: BundleData, o: BundleOptions, ou
     for (let gi = 0; gi < groups.length; gi++) {
       const g = groups[gi]!;
       const d = 2 * g.points.length;
-      if (!groupCovariance(s, r, t, g, o, cov, cp)) return false;
+      if (!groupCovariance(s, r, t, g, o, cov, cp, data.image[v])) return false;
       for (let a = 0; a < d; a++) cov[a * d + a]! += s2;
       addMissing(cov, d, g, data.image[v]!);
       if (!choleskyInPlace(cov, d)) return false;
@@ -272,9 +283,6 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
       if (normal) J.fill(0, 0, d * cols);
       for (let p = 0; p < k; p++) {
         const i = g.points[p]!;
-        if (!camPoint(s, r, t, i, cp)) return Infinity;
-        const rx = cp[0]!, ry = cp[1]!, rz = cp[2]!, xn = cp[3]!, yn = cp[4]!;
-        const j00 = cp[6]!, j02 = cp[7]!, j11 = cp[8]!, j12 = cp[9]!;
         const ox = obs[i * 2]!;
         if (Number.isNaN(ox)) {
           // Not observed: no residual, no Jacobian (its rows stay zero).
@@ -283,6 +291,9 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
           missing++;
           continue;
         }
+        if (!camPoint(s, r, t, i, cp)) return Infinity;
+        const rx = cp[0]!, ry = cp[1]!, rz = cp[2]!, xn = cp[3]!, yn = cp[4]!;
+        const j00 = cp[6]!, j02 = cp[7]!, j11 = cp[8]!, j12 = cp[9]!;
         e[2 * p] = s.fx * xn + s.cx - ox;
         e[2 * p + 1] = s.fy * yn + s.cy - obs[i * 2 + 1]!;
         if (!normal) continue;
@@ -377,7 +388,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
   }
   // Shape prior.
   const ps = 1 / (o.shapePriorMm * o.shapePriorMm);
-  for (let k = 0; k < 3 * N; k++) {
+  for (let k = 0; k < s.shape.length; k++) {
     const d = s.shape[k]! - data.shapePrior[k]!;
     cost += 0.5 * d * d * ps;
     if (normal && lay.shapeOffset >= 0) {
@@ -403,7 +414,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
   if (normal) {
     normal.cost = cost;
     normal.sumWE2 = sumWE2;
-    normal.count = (s.poses.length * N - missing) * 2;
+    normal.count = (s.poses.length * pointsOf(s) - missing) * 2;
   }
   return cost;
 }
@@ -551,7 +562,7 @@ function applyStep(s: BundleState, lay: Layout, step: Float64Array): BundleState
     else if (name === 'cx') out.cx += d;
     else out.cy += d;
   }
-  if (lay.shapeOffset >= 0) for (let k = 0; k < 3 * N; k++) out.shape[k]! += step[lay.shapeOffset + k]!;
+  if (lay.shapeOffset >= 0) for (let k = 0; k < out.shape.length; k++) out.shape[k]! += step[lay.shapeOffset + k]!;
   for (let v = 0; v < out.poses.length; v++) {
     const o = lay.ng + v * 6;
     const p = out.poses[v]!;
@@ -563,7 +574,7 @@ function applyStep(s: BundleState, lay: Layout, step: Float64Array): BundleState
 
 /** Runs robust LM from `initial`. */
 export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOptions): BundleResult {
-  const lay = layout(o);
+  const lay = layout(o, pointsOf(initial));
   const views = initial.poses.length;
   const wh = new Float64Array(views * groupsOf(data).length * WS);
   let s = cloneState(initial);
@@ -654,7 +665,7 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
  * what it is subtracted from stays on the safe (larger) side.
  */
 export function meanRotationVariance(s: BundleState, data: BundleData, o: BundleOptions): number {
-  const lay = layout(o);
+  const lay = layout(o, pointsOf(s));
   const views = s.poses.length;
   const wh = new Float64Array(views * groupsOf(data).length * WS);
   if (!computeWhitening(s, data, o, wh)) return NaN;
@@ -679,7 +690,7 @@ export function reprojection(s: BundleState, data: BundleData): { viewRms: numbe
     const obs = data.image[v]!;
     let sum = 0;
     let seen = 0;
-    for (let i = 0; i < N; i++) {
+    for (let i = 0; i < pointsOf(s); i++) {
       const sx = s.shape[i * 3]!, sy = s.shape[i * 3 + 1]!, sz = s.shape[i * 3 + 2]!;
       const X = r[0]! * sx + r[1]! * sy + r[2]! * sz + t[0];
       const Y = r[3]! * sx + r[4]! * sy + r[5]! * sz + t[1];
@@ -722,7 +733,7 @@ export function estimateNoiseModel(
     for (const g of groups) {
       const d = 2 * g.points.length;
       const A = new Float64Array(d * d);
-      if (!groupCovariance(s, r, t, g, o, A, cp)) continue;
+      if (!groupCovariance(s, r, t, g, o, A, cp, obs)) continue;
       const gone: number[] = [];
       g.points.forEach((i, p) => { if (Number.isNaN(obs[i * 2]!)) gone.push(2 * p, 2 * p + 1); });
       const miss = gone.length / 2;
@@ -794,10 +805,11 @@ export function estimateNoiseModel(
 export function twinPose(s: BundleState, pose: { r: Mat3; t: V3 }): { r: Mat3; t: V3 } {
   const { r, t } = pose;
   let cx = 0, cy = 0, cz = 0;
-  for (let i = 0; i < N; i++) {
-    cx += s.shape[i * 3]! / N;
-    cy += s.shape[i * 3 + 1]! / N;
-    cz += s.shape[i * 3 + 2]! / N;
+  const np = pointsOf(s);
+  for (let i = 0; i < np; i++) {
+    cx += s.shape[i * 3]! / np;
+    cy += s.shape[i * 3 + 1]! / np;
+    cz += s.shape[i * 3 + 2]! / np;
   }
   const c: V3 = [r[0]! * cx + r[1]! * cy + r[2]! * cz + t[0], r[3]! * cx + r[4]! * cy + r[5]! * cz + t[1], r[6]! * cx + r[7]! * cy + r[8]! * cz + t[2]];
   const cl = Math.hypot(c[0], c[1], c[2]);

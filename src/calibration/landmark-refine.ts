@@ -40,7 +40,8 @@ export interface RefineResult {
   reference: number;
 }
 
-const N = 21;
+/** Rounds of matching from already matched views (each can reach views the previous one could not). */
+const CHAIN_ROUNDS = 3;
 
 /** Bilinear sample in frame coordinates; NaN outside the image. */
 function sample(img: GrayImage, x: number, y: number): number {
@@ -69,7 +70,7 @@ function localAffine(ref: Float64Array, view: Float64Array, mx: number, my: numb
   const bx = new Float64Array(3);
   const by = new Float64Array(3);
   let used = 0;
-  for (let j = 0; j < N; j++) {
+  for (let j = 0; j < ref.length / 2; j++) {
     const x = ref[j * 2]!, y = ref[j * 2 + 1]!, u = view[j * 2]!, v = view[j * 2 + 1]!;
     if (Number.isNaN(x) || Number.isNaN(u)) continue;
     const w = Math.exp(-((x - mx) ** 2 + (y - my) ** 2) / (2 * sigma * sigma));
@@ -190,6 +191,7 @@ function refineAtLevel(observed: readonly Float64Array[], images: readonly GrayI
   const maxAnisotropy = options.maxAnisotropy ?? 2;
   const views = observed.length;
   const refObs = observed[ref]!;
+  const n = refObs.length / 2;
   const refImg = images[ref]!;
   // Patch size from the hand's size in the reference view (wrist to middle MCP).
   const span = Math.hypot(refObs[18]! - refObs[0]!, refObs[19]! - refObs[1]!);
@@ -293,77 +295,114 @@ function refineAtLevel(observed: readonly Float64Array[], images: readonly GrayI
     }
     return [cx, cy];
   };
-  // One matching pass: local affine maps fitted to `guide` (per view, 42 numbers), search radius R.
-  const pass = (guide: readonly Float64Array[], R: number, subPixel: boolean) => {
-  const out = observed.map((o, v) => (v === ref ? Float64Array.from(o) : new Float64Array(2 * N).fill(NaN)));
-  const matches = new Array<number>(N).fill(0);
-  for (let i = 0; i < N; i++) {
-    const mx = refObs[i * 2]!, my = refObs[i * 2 + 1]!;
-    if (Number.isNaN(mx)) continue;
-    // The reference patch must be textured in both directions, or no match can be trusted.
-    let inside = true;
-    for (let y = 0; y < side && inside; y++)
+  /** Anisotropy (ratio of singular values) of the linear part of an affine [a, b, tx, c, d, ty]. */
+  const anisotropy = (aff: readonly number[]): number => {
+    const [a, b, , c, d] = aff as [number, number, number, number, number, number];
+    const det = a * d - b * c;
+    const fro = a * a + b * b + c * c + d * d;
+    const disc = Math.sqrt(Math.max(0, fro * fro - 4 * det * det));
+    return Math.sqrt((fro + disc) / (fro - disc || 1e-12));
+  };
+  /**
+   * Finds the surface point at (sx, sy) of view `src` in view `dst`: the patch around it, warped by the local
+   * affine map between the two views' `guide` points, searched within R px of the predicted position by
+   * normalised cross-correlation, then refined (affine Lucas-Kanade when `subPixel`). Null when not trusted.
+   */
+  const matchInto = (src: number, sx: number, sy: number, dst: number, guide: readonly Float64Array[], R: number, subPixel: boolean): [number, number] | null => {
+    const srcImg = images[src]!, img = images[dst]!;
+    const aff = localAffine(guide[src]!, guide[dst]!, sx, sy, span * 0.6);
+    if (!aff) return null;
+    const [a, b, tx, c, d, ty] = aff as [number, number, number, number, number, number];
+    const det = a * d - b * c;
+    if (!(Math.abs(det) > 0.05 && Math.abs(det) < 20)) return null;
+    // Too oblique relative to the source view: the patch's appearance changes too much to match reliably.
+    if (anisotropy(aff) > maxAnisotropy) return null;
+    for (let y = 0; y < side; y++)
       for (let x = 0; x < side; x++) {
-        const val = sample(refImg, mx + x - h, my + y - h);
-        if (Number.isNaN(val)) { inside = false; break; }
+        const val = sample(srcImg, sx + x - h, sy + y - h);
+        if (Number.isNaN(val)) return null;
         refPatch[y * side + x] = val;
       }
-    if (!inside || textureStrength(refPatch, side) < minTex) continue;
-    for (let v = 0; v < views; v++) {
-      if (v === ref) continue;
-      const img = images[v]!;
-      const aff = localAffine(refObs, guide[v]!, mx, my, span * 0.6);
-      if (!aff) continue;
-      const [a, b, tx, c, d, ty] = aff as [number, number, number, number, number, number];
-      const det = a * d - b * c;
-      if (!(Math.abs(det) > 0.05 && Math.abs(det) < 20)) continue;
-      // Too oblique relative to the reference: the patch's appearance changes too much to match reliably.
-      const fro = a * a + b * b + c * c + d * d;
-      const anis = Math.sqrt((fro + Math.sqrt(Math.max(0, fro * fro - 4 * det * det))) / (fro - Math.sqrt(Math.max(0, fro * fro - 4 * det * det)) || 1e-12));
-      if (anis > maxAnisotropy) continue;
-      // Predicted position of the reference point in view v (the affine is centred on it).
-      const px = tx, py = ty;
-      const qx = Math.round(px), qy = Math.round(py);
-      // Template in view v's pixel grid, centred on (qx, qy): T(o) = ref(m + A^-1 (q + o - p)).
-      const ia = d / det, ib = -b / det, ic = -c / det, id = a / det;
-      for (let y = 0; y < side; y++)
+    // Predicted position in view dst (the affine is centred on the source point).
+    const px = tx, py = ty;
+    const qx = Math.round(px), qy = Math.round(py);
+    // Template in view dst's pixel grid, centred on (qx, qy): T(o) = src(s + A^-1 (q + o - p)).
+    const ia = d / det, ib = -b / det, ic = -c / det, id = a / det;
+    for (let y = 0; y < side; y++)
+      for (let x = 0; x < side; x++) {
+        const ox = qx + x - h - px, oy = qy + y - h - py;
+        tmpl[y * side + x] = sample(srcImg, sx + ia * ox + ib * oy, sy + ic * ox + id * oy);
+      }
+    if (!prepareTemplate()) return null;
+    // Search: coarse grid (step 2), then every pixel around the best, then a parabola per axis.
+    let best = -2, bx = 0, by = 0;
+    for (let oy = -R; oy <= R; oy += 2)
+      for (let ox = -R; ox <= R; ox += 2) {
+        const sc = ncc(img, qx + ox, qy + oy, 2);
+        if (sc > best) { best = sc; bx = ox; by = oy; }
+      }
+    const cx0 = bx, cy0 = by;
+    best = -2;
+    for (let oy = cy0 - 2; oy <= cy0 + 2; oy++)
+      for (let ox = cx0 - 2; ox <= cx0 + 2; ox++) {
+        const sc = ncc(img, qx + ox, qy + oy);
+        if (sc > best) { best = sc; bx = ox; by = oy; }
+      }
+    if (best < minCorr || Math.abs(bx) >= R || Math.abs(by) >= R) return null;
+    const l = ncc(img, qx + bx - 1, qy + by), rr = ncc(img, qx + bx + 1, qy + by);
+    const u = ncc(img, qx + bx, qy + by - 1), dd = ncc(img, qx + bx, qy + by + 1);
+    const peak = (m1: number, p1: number) => {
+      const den = m1 - 2 * best + p1;
+      return den < -1e-9 ? Math.max(-0.5, Math.min(0.5, (0.5 * (m1 - p1)) / den)) : 0;
+    };
+    const x1 = qx + bx + peak(l, rr), y1 = qy + by + peak(u, dd);
+    if (!subPixel) return [px + (x1 - qx), py + (y1 - qy)];
+    return lucasKanade(img, px + (x1 - qx), py + (y1 - qy), [a, b, c, d]);
+  };
+  // One matching pass: local affine maps fitted to `guide` (per view, 2 numbers per point), search radius R.
+  // Each point is matched from the reference into every view it can be; then, where a view is too oblique
+  // to the reference or its match failed, from the already matched view whose local map to it is the least
+  // oblique (the same surface point, seen from closer), until no more views match.
+  const pass = (guide: readonly Float64Array[], R: number, subPixel: boolean) => {
+    const out = observed.map((o, v) => (v === ref ? Float64Array.from(o) : new Float64Array(2 * n).fill(NaN)));
+    const matches = new Array<number>(n).fill(0);
+    for (let i = 0; i < n; i++) {
+      const mx = refObs[i * 2]!, my = refObs[i * 2 + 1]!;
+      if (Number.isNaN(mx)) continue;
+      // The reference patch must be textured in both directions, or no match can be trusted.
+      let inside = true;
+      for (let y = 0; y < side && inside; y++)
         for (let x = 0; x < side; x++) {
-          const ox = qx + x - h - px, oy = qy + y - h - py;
-          tmpl[y * side + x] = sample(refImg, mx + ia * ox + ib * oy, my + ic * ox + id * oy);
+          const val = sample(refImg, mx + x - h, my + y - h);
+          if (Number.isNaN(val)) { inside = false; break; }
+          refPatch[y * side + x] = val;
         }
-      if (!prepareTemplate()) continue;
-      // Search: coarse grid (step 2), then every pixel around the best, then a parabola per axis.
-      let best = -2, bx = 0, by = 0;
-      for (let sy = -R; sy <= R; sy += 2)
-        for (let sx = -R; sx <= R; sx += 2) {
-          const sc = ncc(img, qx + sx, qy + sy, 2);
-          if (sc > best) { best = sc; bx = sx; by = sy; }
-        }
-      const cx0 = bx, cy0 = by;
-      best = -2;
-      for (let sy = cy0 - 2; sy <= cy0 + 2; sy++)
-        for (let sx = cx0 - 2; sx <= cx0 + 2; sx++) {
-          const sc = ncc(img, qx + sx, qy + sy);
-          if (sc > best) { best = sc; bx = sx; by = sy; }
-        }
-      if (best < minCorr || Math.abs(bx) >= R || Math.abs(by) >= R) continue;
-      const l = ncc(img, qx + bx - 1, qy + by), rr = ncc(img, qx + bx + 1, qy + by);
-      const u = ncc(img, qx + bx, qy + by - 1), dd = ncc(img, qx + bx, qy + by + 1);
-      const peak = (m1: number, p1: number) => {
-        const den = m1 - 2 * best + p1;
-        return den < -1e-9 ? Math.max(-0.5, Math.min(0.5, (0.5 * (m1 - p1)) / den)) : 0;
+      if (!inside || textureStrength(refPatch, side) < minTex) continue;
+      const found = (v: number, p: [number, number] | null) => {
+        if (!p) return false;
+        out[v]![i * 2] = p[0];
+        out[v]![i * 2 + 1] = p[1];
+        matches[i]!++;
+        return true;
       };
-      // Sub-pixel: start at the parabola peak, then Gauss-Newton on the translation (template offsets o):
-      // minimise sum (I(q + o) - g T(o) - c)^2 with gain g and offset c re-fitted each step.
-      const x1 = qx + bx + peak(l, rr), y1 = qy + by + peak(u, dd);
-      const fine = subPixel ? lucasKanade(img, px + (x1 - qx), py + (y1 - qy), [a, b, c, d]) : ([x1, y1] as [number, number]);
-      if (!fine) continue;
-      out[v]![i * 2] = subPixel ? fine[0] : px + (fine[0] - qx);
-      out[v]![i * 2 + 1] = subPixel ? fine[1] : py + (fine[1] - qy);
-      matches[i]!++;
+      for (let v = 0; v < views; v++) if (v !== ref) found(v, matchInto(ref, mx, my, v, guide, R, subPixel));
+      for (let round = 0; round < CHAIN_ROUNDS; round++) {
+        let added = 0;
+        for (let v = 0; v < views; v++) {
+          if (v === ref || !Number.isNaN(out[v]![i * 2]!)) continue;
+          let src = -1, bestAnis = Infinity;
+          for (let w = 0; w < views; w++) {
+            if (w === v || Number.isNaN(out[w]![i * 2]!)) continue;
+            const aff = localAffine(guide[w]!, guide[v]!, out[w]![i * 2]!, out[w]![i * 2 + 1]!, span * 0.6);
+            const an = aff ? anisotropy(aff) : Infinity;
+            if (an < bestAnis) { bestAnis = an; src = w; }
+          }
+          if (src >= 0 && bestAnis <= maxAnisotropy && found(v, matchInto(src, out[src]![i * 2]!, out[src]![i * 2 + 1]!, v, guide, R, subPixel))) added++;
+        }
+        if (!added) break;
+      }
     }
-  }
-  return { out, matches };
+    return { out, matches };
   };
   // First pass guided by the tracked landmarks, wide search; the second re-fits the local maps to the
   // matched points (tracked ones where unmatched) and searches close by.

@@ -9,6 +9,7 @@ import { TryOnError } from '../core/errors.js';
 import type { Vec2, Vec3 } from '../math/types.js';
 import { articulationGroups } from './articulation.js';
 import { refineLandmarks, type GrayImage } from './landmark-refine.js';
+import { PALM_POINTS, withPalmPoints } from './palm-points.js';
 import { bundleAdjust, estimateNoiseModel, meanRotationVariance, resolvePoseAmbiguities, type BundleData, type BundleOptions, type BundleState } from './bundle-adjust.js';
 import {
   allFinite,
@@ -297,7 +298,7 @@ const MIN_MATCHED_PER_VIEW = 6;
 function observedHomography(planeXY: Float64Array, im: Float64Array): number[] | null {
   const src: number[] = [];
   const dst: number[] = [];
-  for (let i = 0; i < HAND_LANDMARKS; i++) {
+  for (let i = 0; i < planeXY.length / 2; i++) {
     if (Number.isNaN(im[i * 2]!)) continue;
     src.push(planeXY[i * 2]!, planeXY[i * 2 + 1]!);
     dst.push(im[i * 2]!, im[i * 2 + 1]!);
@@ -417,6 +418,53 @@ async function solvePlanar(
   };
 }
 
+/** One set of views for the solve: MediaPipe's points, or the points followed on the image. */
+interface Candidate {
+  idx: number[];
+  imgs: Float64Array[];
+  rots: Mat3[];
+  prior: Float64Array;
+  articulationMm: readonly number[];
+  refinedCount: number;
+  rejected: RejectedView[];
+}
+
+/**
+ * Landmark refinement on the image (when every view carries a grey image): the surface point under each
+ * landmark, and under each palm point (./palm-points.ts), of a reference view is followed into the other
+ * views by patch matching, and the solve then uses those points only: MediaPipe's own points carry a
+ * tilt-dependent bias that goes straight into f. The palm points join the hand shape, their prior from the
+ * tracker's shape. Null when the images are missing or too few points match.
+ */
+function refinedCandidate(raw: Candidate, frames: readonly HandView[], minViews: number): Candidate | null {
+  const grays = raw.idx.map((k) => frames[k]?.image);
+  if (!grays.every((g): g is GrayImage => !!g && g.width > 0 && g.height > 0)) return null;
+  const rf = refineLandmarks(raw.imgs.map((a) => withPalmPoints(a, 2)), grays);
+  const use = rf.refined;
+  const count = use.filter(Boolean).length;
+  if (count < MIN_REFINED_LANDMARKS) return null;
+  const refined = rf.image.map((a) => Float64Array.from(a, (x, k) => (use[k >> 1] ? x : NaN)));
+  // A view needs enough matched points for its pose; the others leave the solve.
+  const keep = refined.map((a) => {
+    let n = 0;
+    for (let k = 0; k < a.length; k += 2) if (!Number.isNaN(a[k]!)) n++;
+    return n >= MIN_MATCHED_PER_VIEW;
+  });
+  if (keep.filter(Boolean).length < minViews) return null;
+  const rejected = raw.rejected.slice();
+  keep.forEach((k, j) => { if (!k) rejected.push({ index: raw.idx[j]!, reason: 'not-matched' }); });
+  return {
+    idx: raw.idx.filter((_, j) => keep[j]),
+    imgs: refined.filter((_, j) => keep[j]),
+    rots: raw.rots.filter((_, j) => keep[j]),
+    prior: withPalmPoints(raw.prior, 3),
+    // The palm points move with the palm: the articulation of the palm landmarks.
+    articulationMm: [...raw.articulationMm.slice(0, HAND_LANDMARKS), ...PALM_POINTS.map(() => raw.articulationMm[0]!)],
+    refinedCount: count,
+    rejected,
+  };
+}
+
 function solveBundle(
   prep: Prepared,
   shape: Float64Array,
@@ -432,7 +480,7 @@ function solveBundle(
   const c0 = options.principalPoint ?? { x: width / 2, y: height / 2 };
   const ppMode = options.estimatePrincipalPoint ?? 'auto';
   const jointModel = (options.articulationModel ?? 'joints') === 'joints';
-  const base: BundleOptions = {
+  const base0: BundleOptions = {
     pixelNoise: options.pixelNoise ?? 2,
     shapePriorMm: options.shapePriorMm ?? 8,
     articulationMm: options.articulationMm ?? (jointModel ? DEFAULT_ARTICULATION_MM : INDEPENDENT_ARTICULATION_MM),
@@ -444,183 +492,201 @@ function solveBundle(
     maxIterations: 60,
     rotationPriorDeg: options.rotationPriorDeg ?? 5,
   };
-  if (base.articulationMm.length < HAND_LANDMARKS) throw new TryOnError('invalid-argument', 'articulationMm needs 21 values.');
-  let idx = prep.used.slice();
-  let refinedCount = 0;
-  let imgs = images.map((lm) => Float64Array.from(lm.flatMap((p) => [p.x, p.y])));
-  const rejected = prep.rejected.slice();
+  if (base0.articulationMm.length < HAND_LANDMARKS) throw new TryOnError('invalid-argument', 'articulationMm needs 21 values.');
+  const raw: Candidate = {
+    idx: prep.used.slice(),
+    imgs: images.map((lm) => Float64Array.from(lm.flatMap((p) => [p.x, p.y]))),
+    rots: rotationsIn.slice(),
+    prior: shape,
+    articulationMm: base0.articulationMm,
+    refinedCount: 0,
+    rejected: prep.rejected.slice(),
+  };
+  const refined = (options.refineLandmarks ?? true) ? refinedCandidate(raw, frames, minViews) : null;
+  if (!refined) return run(raw);
+  // Points followed on the image are only better when they say more about f: on a textured but lit and
+  // articulated hand the matched points may be few, clustered on the palm and imprecise. Both solves are
+  // made and the one whose (cluster-robust, so honest) fxStd is smaller is kept.
+  const attempt = (c: Candidate): IntrinsicsSolution | TryOnError => {
+    try {
+      return run(c);
+    } catch (e) {
+      if (e instanceof TryOnError) return e;
+      throw e;
+    }
+  };
+  const fromImage = attempt(refined);
+  const fromTracker = attempt(raw);
+  if (fromImage instanceof TryOnError) {
+    if (fromTracker instanceof TryOnError) throw fromTracker;
+    return fromTracker;
+  }
+  if (fromTracker instanceof TryOnError) return fromImage;
+  return fromImage.fxStd / fromImage.fx <= fromTracker.fxStd / fromTracker.fx ? fromImage : fromTracker;
 
-  // Landmark refinement on the image (when every view carries a grey image): follow the surface point under
-  // each landmark of a reference view into the other views by patch matching, and solve on those points
-  // only: MediaPipe's own points carry a tilt-dependent bias that goes straight into f.
-  let rots = rotationsIn.slice();
-  const grays = idx.map((k) => frames[k]?.image);
-  if ((options.refineLandmarks ?? true) && grays.every((g): g is GrayImage => !!g && g.width > 0 && g.height > 0)) {
-    const rf = refineLandmarks(imgs, grays as GrayImage[]);
-    const use = rf.refined;
-    if (use.filter(Boolean).length >= MIN_REFINED_LANDMARKS) {
-      const refined = rf.image.map((a) => Float64Array.from(a, (x, k) => (use[k >> 1] ? x : NaN)));
-      // A view needs enough matched points for its pose; the others leave the solve.
-      const keep = refined.map((a) => { let n = 0; for (let k = 0; k < a.length; k += 2) if (!Number.isNaN(a[k]!)) n++; return n >= MIN_MATCHED_PER_VIEW; });
-      if (keep.filter(Boolean).length >= minViews) {
-        keep.forEach((k, j) => { if (!k) rejected.push({ index: idx[j]!, reason: 'not-matched' }); });
-        idx = idx.filter((_, j) => keep[j]);
-        imgs = refined.filter((_, j) => keep[j]);
-        rots = rots.filter((_, j) => keep[j]);
-        refinedCount = use.filter(Boolean).length;
+  /** Everything after the refinement, on one set of views. */
+  function run(c: Candidate): IntrinsicsSolution {
+    const base: BundleOptions = { ...base0, articulationMm: c.articulationMm };
+    let idx = c.idx.slice();
+    let imgs = c.imgs;
+    let rots = c.rots;
+    const prior = c.prior;
+    const refinedCount = c.refinedCount;
+    const rejected = c.rejected.slice();
+    const points = prior.length / 3;
+    const planeXY = new Float64Array(points * 2);
+    for (let i = 0; i < points; i++) {
+      planeXY[i * 2] = prior[i * 3]!;
+      planeXY[i * 2 + 1] = prior[i * 3 + 1]!;
+    }
+    const hs = imgs.map((im) => observedHomography(planeXY, im));
+    if (hs.some((h) => !h)) throw new TryOnError('calibration-degenerate', 'A view has collinear landmarks: keep the hand open.');
+
+    const initAt = (f: number, hsNow: number[][], viewIndex?: readonly number[]): BundleState => ({
+      fx: f,
+      fy: f,
+      cx: c0.x,
+      cy: c0.y,
+      // Start flat (the homographies that give the poses assume a plane); the prior stays the tracker's shape.
+      shape: Float64Array.from(prior, (v, k) => (k % 3 === 2 ? 0 : v)),
+      poses: hsNow.map((h, j) => {
+        const p = poseFromHomography(h, f, f, c0.x, c0.y);
+        // Planar pose ambiguity: when the homography's rotation disagrees with the tracker's, take the tracker's.
+        const d = rotationToRodrigues(mat3Mul(mat3Transpose(rots[viewIndex ? viewIndex[j]! : j]!), p.r));
+        if (base.rotationPriorDeg && Math.hypot(d[0], d[1], d[2]) > 30 * DEG) p.r = rots[viewIndex ? viewIndex[j]! : j]!.slice();
+        return p;
+      }),
+    });
+    // Joint groups for the landmarks; any palm points stand alone, like the palm landmarks.
+    const articulation = jointModel
+      ? [...articulationGroups(shape), ...Array.from({ length: points - HAND_LANDMARKS }, (_, j) => ({ points: [HAND_LANDMARKS + j], basis: new Float64Array(0), m: 0 }))]
+      : undefined;
+    let data: BundleData = { image: imgs, shapePrior: prior, rotationPrior: rots, articulation };
+
+    // The rotation prior ('auto'): the first solves go without it, and it is switched on afterwards only
+    // if the data agree with it (below). A tracker's orientation can be off by tens of degrees, and a prior
+    // active from the start pulls the solve into a basin where it then looks consistent.
+    const priorLater = options.rotationPriorDeg === undefined && !!base.rotationPriorDeg;
+    const rotationPriorDeg = base.rotationPriorDeg ?? 0;
+    if (priorLater) base.rotationPriorDeg = 0;
+
+    // Coarse profile over f (fixed f, free poses and shape), then refine the best.
+    const [fovLo, fovHi] = options.fovRangeDeg ?? [40, 110];
+    const fMax = width / 2 / Math.tan((fovLo * DEG) / 2);
+    const fMin = width / 2 / Math.tan((fovHi * DEG) / 2);
+    const steps = Math.max(2, options.profileSteps ?? 8);
+    const candidates: number[] = [];
+    for (let k = 0; k < steps; k++) candidates.push(fMin * Math.pow(fMax / fMin, k / (steps - 1)));
+    const fClosed = closedFormFocal(hs as number[][], c0.x, c0.y);
+    if (Number.isFinite(fClosed) && fClosed > fMin * 0.8 && fClosed < fMax * 1.25) candidates.push(fClosed);
+    // The profile only picks the basin: it runs on at most PROFILE_VIEWS views spread over the set, and the
+    // winning focal length then starts the full solve from the homography poses of every view.
+    const pick = evenlySpaced(imgs.length, PROFILE_VIEWS);
+    const profileData: BundleData = { ...data, image: pick.map((j) => imgs[j]!), rotationPrior: pick.map((j) => rots[j]!) };
+    const profileHs = pick.map((j) => hs[j]!) as number[][];
+    let bestF = NaN;
+    let bestCost = Infinity;
+    for (const f of candidates) {
+      const r = bundleAdjust(initAt(f, profileHs, pick), profileData, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
+      if (Number.isFinite(r.cost) && r.cost < bestCost) {
+        bestCost = r.cost;
+        bestF = f;
       }
     }
-  }
-
-  const planeXY = new Float64Array(HAND_LANDMARKS * 2);
-  for (let i = 0; i < HAND_LANDMARKS; i++) {
-    planeXY[i * 2] = shape[i * 3]!;
-    planeXY[i * 2 + 1] = shape[i * 3 + 1]!;
-  }
-  const hs = imgs.map((im) => observedHomography(planeXY, im));
-  if (hs.some((h) => !h)) throw new TryOnError('calibration-degenerate', 'A view has collinear landmarks: keep the hand open.');
-
-  const initAt = (f: number, hsNow: number[][], viewIndex?: readonly number[]): BundleState => ({
-    fx: f,
-    fy: f,
-    cx: c0.x,
-    cy: c0.y,
-    // Start flat (the homographies that give the poses assume a plane); the prior stays the tracker's shape.
-    shape: Float64Array.from(shape, (v, k) => (k % 3 === 2 ? 0 : v)),
-    poses: hsNow.map((h, j) => {
-      const p = poseFromHomography(h, f, f, c0.x, c0.y);
-      // Planar pose ambiguity: when the homography's rotation disagrees with the tracker's, take the tracker's.
-      const d = rotationToRodrigues(mat3Mul(mat3Transpose(rots[viewIndex ? viewIndex[j]! : j]!), p.r));
-      if (base.rotationPriorDeg && Math.hypot(d[0], d[1], d[2]) > 30 * DEG) p.r = rots[j]!.slice();
-      return p;
-    }),
-  });
-  const articulation = jointModel ? articulationGroups(shape) : undefined;
-  let data: BundleData = { image: imgs, shapePrior: shape, rotationPrior: rots, articulation };
-
-  // The rotation prior ('auto'): the first solves go without it, and it is switched on afterwards only
-  // if the data agree with it (below). A tracker's orientation can be off by tens of degrees, and a prior
-  // active from the start pulls the solve into a basin where it then looks consistent.
-  const priorLater = options.rotationPriorDeg === undefined && !!base.rotationPriorDeg;
-  const rotationPriorDeg = base.rotationPriorDeg ?? 0;
-  if (priorLater) base.rotationPriorDeg = 0;
-
-  // Coarse profile over f (fixed f, free poses and shape), then refine the best.
-  const [fovLo, fovHi] = options.fovRangeDeg ?? [40, 110];
-  const fMax = width / 2 / Math.tan((fovLo * DEG) / 2);
-  const fMin = width / 2 / Math.tan((fovHi * DEG) / 2);
-  const steps = Math.max(2, options.profileSteps ?? 8);
-  const candidates: number[] = [];
-  for (let k = 0; k < steps; k++) candidates.push(fMin * Math.pow(fMax / fMin, k / (steps - 1)));
-  const fClosed = closedFormFocal(hs as number[][], c0.x, c0.y);
-  if (Number.isFinite(fClosed) && fClosed > fMin * 0.8 && fClosed < fMax * 1.25) candidates.push(fClosed);
-  // The profile only picks the basin: it runs on at most PROFILE_VIEWS views spread over the set, and the
-  // winning focal length then starts the full solve from the homography poses of every view.
-  const pick = evenlySpaced(imgs.length, PROFILE_VIEWS);
-  const profileData: BundleData = { ...data, image: pick.map((j) => imgs[j]!), rotationPrior: pick.map((j) => rots[j]!) };
-  const profileHs = pick.map((j) => hs[j]!) as number[][];
-  let bestF = NaN;
-  let bestCost = Infinity;
-  for (const f of candidates) {
-    const r = bundleAdjust(initAt(f, profileHs, pick), profileData, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
-    if (Number.isFinite(r.cost) && r.cost < bestCost) {
-      bestCost = r.cost;
-      bestF = f;
+    if (!Number.isFinite(bestF)) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
+    const best = bundleAdjust(initAt(bestF, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
+    // Re-solves below start from a converged state: capped to keep the worst case fast.
+    // Views in the wrong branch of the planar pose ambiguity show up as reprojection errors well above the
+    // rest: try their twin pose (before and after the joint solve), and re-solve when one flips.
+    resolvePoseAmbiguities(best.state, data, base, suspectViews(best.viewRms));
+    let sol = bundleAdjust(best.state, data, { ...base, maxIterations: FIRST_ITERATIONS, covariance: false });
+    const suspects = suspectViews(sol.viewRms);
+    if (suspects.length) {
+      const st = { ...sol.state, poses: sol.state.poses.slice() };
+      if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: 20, covariance: false });
     }
-  }
-  if (!Number.isFinite(bestF)) throw new TryOnError('calibration-degenerate', 'No focal length fits these views: wave the open hand with more tilt, in good light.');
-  const best = bundleAdjust(initAt(bestF, hs as number[][]), data, { ...base, estimateFocal: false, estimateShape: false, maxIterations: 8 });
-  // Re-solves below start from a converged state: capped to keep the worst case fast.
-  // Views in the wrong branch of the planar pose ambiguity show up as reprojection errors well above the
-  // rest: try their twin pose (before and after the joint solve), and re-solve when one flips.
-  resolvePoseAmbiguities(best.state, data, base, suspectViews(best.viewRms));
-  let sol = bundleAdjust(best.state, data, { ...base, maxIterations: FIRST_ITERATIONS, covariance: false });
-  const suspects = suspectViews(sol.viewRms);
-  if (suspects.length) {
-    const st = { ...sol.state, poses: sol.state.poses.slice() };
-    if (resolvePoseAmbiguities(st, data, base, suspects)) sol = bundleAdjust(st, data, { ...base, maxIterations: 20, covariance: false });
-  }
 
-  // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed), so the
-  // data and the priors are weighted by the noise these views really have.
-  if (options.pixelNoise === undefined) {
-    const nm = estimateNoiseModel(sol.state, data, base, 1);
-    base.pixelNoise = nm.pixelNoise;
-    if (options.articulationMm === undefined) {
-      base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
-      base.jointScale = (base.jointScale ?? 1) * nm.articulationScale;
+    // Landmark noise: unless given, estimate it from the residuals (articulation model held fixed), so the
+    // data and the priors are weighted by the noise these views really have.
+    if (options.pixelNoise === undefined) {
+      const nm = estimateNoiseModel(sol.state, data, base, 1);
+      base.pixelNoise = nm.pixelNoise;
+      if (options.articulationMm === undefined) {
+        base.articulationMm = base.articulationMm.map((a) => a * nm.articulationScale);
+        base.jointScale = (base.jointScale ?? 1) * nm.articulationScale;
+      }
     }
-  }
 
-  // Data check of the rotation prior: the per-axis RMS angle between the prior-free solution's rotations and
-  // the tracker's. A real tracker's orientation can be off by tens of degrees, and systematically
-  // (MediaPipe reports too little tilt on strongly tilted or flat hands): a prior that tight then drags
-  // the tilt, and with it f. Only when the disagreement is within the prior's reach is it switched on
-  // (widening it does not remove a bias).
-  if (priorLater) {
-    const dis = rotationDisagreementDeg(sol.state, rots);
-    if (dis <= rotationPriorDeg * ROTATION_PRIOR_CHECK) {
-      // Its width, from the same disagreement: what the tracker's own orientation error must be, given
-      // the solve's share of it (method of moments), between ROTATION_PRIOR_MIN_DEG and the default.
-      const solveVar = meanRotationVariance(sol.state, data, base) / (DEG * DEG);
-      const tracker = Math.sqrt(Math.max(0, dis * dis - (Number.isFinite(solveVar) ? solveVar : 0)));
-      base.rotationPriorDeg = Math.min(rotationPriorDeg, Math.max(ROTATION_PRIOR_MIN_DEG, tracker));
+    // Data check of the rotation prior: the per-axis RMS angle between the prior-free solution's rotations and
+    // the tracker's. A real tracker's orientation can be off by tens of degrees, and systematically
+    // (MediaPipe reports too little tilt on strongly tilted or flat hands): a prior that tight then drags
+    // the tilt, and with it f. Only when the disagreement is within the prior's reach is it switched on
+    // (widening it does not remove a bias).
+    if (priorLater) {
+      const dis = rotationDisagreementDeg(sol.state, rots);
+      if (dis <= rotationPriorDeg * ROTATION_PRIOR_CHECK) {
+        // Its width, from the same disagreement: what the tracker's own orientation error must be, given
+        // the solve's share of it (method of moments), between ROTATION_PRIOR_MIN_DEG and the default.
+        const solveVar = meanRotationVariance(sol.state, data, base) / (DEG * DEG);
+        const tracker = Math.sqrt(Math.max(0, dis * dis - (Number.isFinite(solveVar) ? solveVar : 0)));
+        base.rotationPriorDeg = Math.min(rotationPriorDeg, Math.max(ROTATION_PRIOR_MIN_DEG, tracker));
+      }
     }
-  }
-  sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25, covariance: false });
+    sol = bundleAdjust(sol.state, data, { ...base, maxIterations: 25, covariance: false });
 
-  // Outlier views: reprojection RMS far above the median.
-  if (options.rejectOutliers ?? true) {
-    const sorted = sol.viewRms.slice().sort((a, b) => a - b);
-    const med = sorted[Math.floor(sorted.length / 2)]!;
-    const limit = Math.max(3 * med, 3 * base.pixelNoise);
-    const keep = sol.viewRms.map((e) => e <= limit);
-    if (keep.some((k) => !k)) {
-      keep.forEach((k, j) => { if (!k) rejected.push({ index: idx[j]!, reason: 'reprojection-outlier' }); });
-      idx = idx.filter((_, j) => keep[j]);
-      if (idx.length < minViews) throw degenerateTooFew(idx.length, minViews, rejected);
-      imgs = imgs.filter((_, j) => keep[j]);
-      rots = rots.filter((_, j) => keep[j]);
-      data = { image: imgs, shapePrior: shape, rotationPrior: rots, articulation };
-      sol = { ...sol, state: { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) } };
+    // Outlier views: reprojection RMS far above the median.
+    if (options.rejectOutliers ?? true) {
+      const sorted = sol.viewRms.slice().sort((a, b) => a - b);
+      const med = sorted[Math.floor(sorted.length / 2)]!;
+      const limit = Math.max(3 * med, 3 * base.pixelNoise);
+      const keep = sol.viewRms.map((e) => e <= limit);
+      if (keep.some((k) => !k)) {
+        keep.forEach((k, j) => { if (!k) rejected.push({ index: idx[j]!, reason: 'reprojection-outlier' }); });
+        idx = idx.filter((_, j) => keep[j]);
+        if (idx.length < minViews) throw degenerateTooFew(idx.length, minViews, rejected);
+        imgs = imgs.filter((_, j) => keep[j]);
+        rots = rots.filter((_, j) => keep[j]);
+        data = { image: imgs, shapePrior: prior, rotationPrior: rots, articulation };
+        sol = { ...sol, state: { ...sol.state, shape: Float64Array.from(sol.state.shape), poses: sol.state.poses.filter((_, j) => keep[j]) } };
+      }
     }
-  }
 
-  // Final solve, with the principal point. 'auto': estimated with a Gaussian prior at `principalPoint` (real
-  // cameras put it within a few % of the centre); the prior keeps it from wandering on weak data, and fxStd
-  // then includes its uncertainty. Fixing it at the centre instead biases f by up to several % when it is
-  // 2 % off.
-  const sd = options.principalPointPriorStd ?? 0.015;
-  const ppOptions: Partial<BundleOptions> =
-    ppMode === 'auto'
-      ? { estimatePrincipalPoint: true, principalPointPrior: { cx: c0.x, cy: c0.y, stdX: sd * width, stdY: sd * height } }
-      : ppMode === true
-        ? { estimatePrincipalPoint: true }
-        : {};
-  const ppEstimated = ppMode === 'auto' || ppMode === true;
-  sol = bundleAdjust(sol.state, data, { ...base, ...ppOptions, maxIterations: 25 });
+    // Final solve, with the principal point. 'auto': estimated with a Gaussian prior at `principalPoint` (real
+    // cameras put it within a few % of the centre); the prior keeps it from wandering on weak data, and fxStd
+    // then includes its uncertainty. Fixing it at the centre instead biases f by up to several % when it is
+    // 2 % off.
+    const sd = options.principalPointPriorStd ?? 0.015;
+    const ppOptions: Partial<BundleOptions> =
+      ppMode === 'auto'
+        ? { estimatePrincipalPoint: true, principalPointPrior: { cx: c0.x, cy: c0.y, stdX: sd * width, stdY: sd * height } }
+        : ppMode === true
+          ? { estimatePrincipalPoint: true }
+          : {};
+    const ppEstimated = ppMode === 'auto' || ppMode === true;
+    sol = bundleAdjust(sol.state, data, { ...base, ...ppOptions, maxIterations: 25 });
 
-  // Tilt check on the solved poses (the tracker's 3D orientation can be unreliable).
-  const spread = tiltSpreadDeg(sol.state.poses.map((p) => [p.r[2]!, p.r[5]!, p.r[8]!] as V3));
-  if (spread < minTilt) throw degenerateTilt(spread, minTilt);
-  if (!(sol.state.fx > 0) || !Number.isFinite(sol.state.fx)) {
-    throw new TryOnError('calibration-degenerate', 'The focal length did not converge: wave the open hand with more tilt.');
+    // Tilt check on the solved poses (the tracker's 3D orientation can be unreliable).
+    const spread = tiltSpreadDeg(sol.state.poses.map((p) => [p.r[2]!, p.r[5]!, p.r[8]!] as V3));
+    if (spread < minTilt) throw degenerateTilt(spread, minTilt);
+    if (!(sol.state.fx > 0) || !Number.isFinite(sol.state.fx)) {
+      throw new TryOnError('calibration-degenerate', 'The focal length did not converge: wave the open hand with more tilt.');
+    }
+    const cov = sol.intrinsicsCov;
+    const fxStd = cov ? Math.sqrt(Math.max(0, cov[0]!)) : Infinity;
+    return {
+      fx: sol.state.fx,
+      fy: sol.state.fy,
+      cx: sol.state.cx,
+      cy: sol.state.cy,
+      distortion: [0, 0, 0, 0, 0],
+      rms: sol.rms,
+      fxStd,
+      usedViews: idx.length,
+      rejectedViews: rejected.sort((a, b) => a.index - b.index),
+      method: 'bundle',
+      principalPointEstimated: ppEstimated,
+      refinedLandmarks: refinedCount,
+      rotationPriorDeg: base.rotationPriorDeg ?? 0,
+    };
   }
-  const cov = sol.intrinsicsCov;
-  const fxStd = cov ? Math.sqrt(Math.max(0, cov[0]!)) : Infinity;
-  return {
-    fx: sol.state.fx,
-    fy: sol.state.fy,
-    cx: sol.state.cx,
-    cy: sol.state.cy,
-    distortion: [0, 0, 0, 0, 0],
-    rms: sol.rms,
-    fxStd,
-    usedViews: idx.length,
-    rejectedViews: rejected.sort((a, b) => a.index - b.index),
-    method: 'bundle',
-    principalPointEstimated: ppEstimated,
-    refinedLandmarks: refinedCount,
-    rotationPriorDeg: base.rotationPriorDeg ?? 0,
-  };
 }

@@ -168,7 +168,7 @@ async function runScenario({ name, K, landmarker, subject, poses, perPose, truth
       `fx ${fmt(sol.fx)} vs ${fmt(K.fx)} -> error ${fmt(err * 100)} %; fy ${fmt(sol.fy)}; ` +
       `fxStd ${fmt(sol.fxStd)} (${fmt((sol.fxStd / K.fx) * 100)} %); cx ${fmt(sol.cx, 1)} cy ${fmt(sol.cy, 1)} ` +
       `(estimated ${sol.principalPointEstimated}); rms ${fmt(sol.rms)} px; solve ${fmt(solveMs, 0)} ms; ` +
-      `landmarks refined on the image ${sol.refinedLandmarks}/21 (without images: ${raw}); ` +
+      `points followed on the image ${sol.refinedLandmarks}/31 (without images: ${raw}); ` +
       `handedness ${[...new Set(views.map((v) => v.handedness))].join('/')}`,
   );
   if (truthViews.length) {

@@ -1,5 +1,6 @@
 import { describe, expect, it } from '@jest/globals';
 import { refineLandmarks, type GrayImage } from '../../src/calibration/landmark-refine.js';
+import { solveIntrinsics } from '../../src/calibration/solve-intrinsics.js';
 import { mat3Apply, mat3Transpose, mulberry32, rodrigues, type Mat3 } from '../../src/calibration/linalg.js';
 import { handPoints, randomHandModel } from '../../src/calibration/synthetic-hands.js';
 
@@ -117,6 +118,38 @@ describe('refineLandmarks', () => {
     expect(Array.from(r.image[r.reference]!)).toEqual(Array.from(observed[r.reference]!));
   });
 
+  it('reaches views too oblique to the reference through views in between', () => {
+    // Tilts 0, 38 and 64 degrees about one axis: the 64 degree view is beyond the anisotropy limit (2) from
+    // the frontal reference (1 / cos 64 = 2.3), but not from the 38 degree one (cos 38 / cos 64 = 1.8).
+    const fan = [0, 38, 64].map((a, k) => ({ r: mat3Mul(rodrigues([a * DEG, 4 * DEG, 0]), flip), t: [-6, 38, [360, 420, 380][k]!] as [number, number, number] }));
+    const jit = mulberry32(9);
+    const obs = fan.map((pose) => {
+      const a = new Float64Array(42);
+      for (let i = 0; i < 21; i++) {
+        const [u, v] = project(pose, shape, i * 3);
+        a[i * 2] = u + 2 * (jit() - 0.5) * 2;
+        a[i * 2 + 1] = v + 2 * (jit() - 0.5) * 2;
+      }
+      return a;
+    });
+    const r = refineLandmarks(obs, fan.map((p) => render(p, texture)));
+    expect(r.reference).toBe(0);
+    let matched = 0;
+    let worst = 0;
+    for (let i = 0; i < 21; i++) {
+      const x = r.image[2]![i * 2]!;
+      if (Number.isNaN(x)) continue;
+      const p = backProject(fan[0]!, obs[0]![i * 2]!, obs[0]![i * 2 + 1]!);
+      const [u, w] = project(fan[2]!, p);
+      worst = Math.max(worst, Math.hypot(x - u, r.image[2]![i * 2 + 1]! - w));
+      matched++;
+    }
+    // Measured: 18 of 21 matched in the 64 degree view, worst 0.15 px from the truth (none without the
+    // views in between).
+    expect(matched).toBeGreaterThanOrEqual(12);
+    expect(worst).toBeLessThan(0.8);
+  });
+
   it('refines nothing on a textureless hand (a smooth shading gradient)', () => {
     const images = poses.map((p) => render(p, (x, y) => 100 + 0.3 * x + 0.2 * y));
     const r = refineLandmarks(observed, images);
@@ -150,5 +183,39 @@ describe('refineLandmarks', () => {
       }
     expect(both).toBeGreaterThan(50);
     expect(same / both).toBeGreaterThan(0.9);
+  });
+
+  it('solveIntrinsics follows the landmarks on the images and keeps that solve when it is the more certain', async () => {
+    // 14 tilted views of the printed flat hand; the "tracker" sees too little foreshortening (each view's
+    // landmarks pulled 4 % towards their centroid along the tilt axis' normal) plus 1.5 px of noise.
+    const jit = mulberry32(21);
+    const views = Array.from({ length: 14 }, (_, k) => {
+      const dir = (k * 2.4) % (2 * Math.PI);
+      const tilt = (22 + 16 * ((k * 0.618) % 1)) * DEG;
+      const pose = { r: mat3Mul(rodrigues([tilt * Math.cos(dir), tilt * Math.sin(dir), 0.2 * Math.sin(k)]), flip), t: [-8 + 2 * (k % 5), 38, 360 + 8 * (k % 4)] as [number, number, number] };
+      const px = Array.from({ length: 21 }, (_, i) => project(pose, shape, i * 3));
+      const cx = px.reduce((a, p) => a + p[0], 0) / 21, cy = px.reduce((a, p) => a + p[1], 0) / 21;
+      const nx = -Math.sin(dir), ny = Math.cos(dir); // image direction of the strongest foreshortening
+      const landmarks = px.map(([u, v]) => {
+        const d = (u - cx) * nx + (v - cy) * ny;
+        return { x: u - 0.04 * d * nx + 1.5 * (jit() - 0.5) * 2, y: v - 0.04 * d * ny + 1.5 * (jit() - 0.5) * 2 };
+      });
+      const worldLandmarks = Array.from({ length: 21 }, (_, i) => {
+        const c = mat3Apply(pose.r, shape, i * 3);
+        return { x: c[0] / 1000, y: c[1] / 1000, z: c[2] / 1000 };
+      });
+      return { landmarks, worldLandmarks, image: render(pose, texture) };
+    });
+    const size = { width: W, height: H };
+    const plain = await solveIntrinsics(views.map(({ landmarks, worldLandmarks }) => ({ landmarks, worldLandmarks })), size);
+    const followed = await solveIntrinsics(views, size);
+    const err = (r: { fx: number }) => Math.abs(r.fx / F - 1);
+    expect(plain.refinedLandmarks).toBe(0);
+    expect(followed.refinedLandmarks).toBeGreaterThanOrEqual(15);
+    expect(followed.fxStd / followed.fx).toBeLessThan(plain.fxStd / plain.fx);
+    // Measured: without the images 13.6 % off (fxStd 2.3 %); with them 0.11 % (fxStd 0.14 %, 26 of the 31
+    // landmarks and palm points followed).
+    expect(err(followed)).toBeLessThan(0.02);
+    expect(err(followed)).toBeLessThan(err(plain));
   });
 });
