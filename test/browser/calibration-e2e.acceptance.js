@@ -19,9 +19,9 @@
 // true projections of the subject's joints with MediaPipe's world landmarks, and on the true projections
 // with the true 3D points (perfect data). They separate what the solver does from what the tracker gives it.
 // Status (2026-12-14): plain rigged hand -2.55 % / +3.02 % (the second misses by 0.02 points; nothing to
-// follow on the image, so MediaPipe's points are used), skinned rigged hand -2.69 % / +1.84 % (the patch
-// matching does not hold on the lit, articulated hand either: MediaPipe's points), photo plane -1.52 % /
-// +1.59 % (landmarks followed on the image; without the crops +245 % / +212 %).
+// follow on the image, so MediaPipe's points are used, fxStd 3.1-3.5 %), skinned rigged hand -2.69 % /
+// +1.84 % (only palm points match; that solve is the less certain, MediaPipe's is kept), photo plane
+// -1.29 % / +1.00 % (31 points followed on the image; without the crops +245 % / +212 %).
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadImage, toImageData } from './helpers/images.js';
