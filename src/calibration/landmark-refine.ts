@@ -7,7 +7,8 @@
  * can instead be followed from view to view by matching image patches: the point under each landmark in a
  * reference view is found in every other view by normalised cross-correlation of the reference patch,
  * warped by a local affine map fitted to the tracked landmarks around it (weighted by distance), searched
- * around the predicted position, with a sub-pixel peak.
+ * around the predicted position, with a sub-pixel peak. A view too oblique to the reference is reached
+ * from an already matched view closer to it in pose.
  *
  * The result is per view and landmark: a refined pixel position, or NaN where the match is not trusted
  * (too little texture in both directions, a weak or clipped correlation peak). Landmarks that match in too
@@ -30,7 +31,7 @@ export interface RefineOptions {
 }
 
 export interface RefineResult {
-  /** Per view 42 numbers (x0, y0, ...), frame pixels; NaN where not matched. The reference view keeps its landmarks. */
+  /** Per view 2 numbers per point (x0, y0, ...), frame pixels; NaN where not matched. The reference view keeps its points. */
   image: Float64Array[];
   /** Per landmark: matched in at least `minMatchRate` of the views. */
   refined: boolean[];
@@ -60,7 +61,7 @@ function sample(img: GrayImage, x: number, y: number): number {
 
 /**
  * Local affine map from the reference view's image to view v's around reference point (mx, my): weighted
- * least squares over the 21 tracked correspondences, weights falling off with the distance from the point
+ * least squares over the tracked correspondences (landmarks and any extra points), weights falling off with the distance from the point
  * (sigma = `sigma` px), so it follows the hand's local plane (palm, a finger) rather than the whole hand.
  * Returns [a, b, tx, c, d, ty] (v = A ref + t) or null when degenerate.
  */
@@ -141,7 +142,9 @@ function textureStrength(patch: Float64Array, side: number): number {
 /**
  * Refines the landmarks of every view against the reference view's by patch matching. Where and how each
  * patch appears in a view is predicted from the tracked landmarks themselves (a local affine map), so no
- * calibration is needed first. `observed`: per view the 42 tracked landmark coordinates (frame pixels).
+ * calibration is needed first. `observed`: per view 2 numbers per point, frame pixels: the 21 tracked
+ * landmarks (MediaPipe order: the reference view is chosen and the patch size set from them), then any extra
+ * points to follow (the solver adds palm points, ./palm-points.ts).
  */
 export function refineLandmarks(observed: readonly Float64Array[], images: readonly GrayImage[], options: RefineOptions = {}): RefineResult {
   // Work at the pyramid level where the hand is about 60-120 px from wrist to middle knuckle: texture is
