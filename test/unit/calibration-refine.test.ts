@@ -75,6 +75,32 @@ function backProject(pose: { r: Mat3; t: [number, number, number] }, u: number, 
   return [o[0] + s * d[0], o[1] + s * d[1], 0];
 }
 
+/**
+ * 14 tilted views of the printed flat hand, for solveIntrinsics: the "tracker" sees too little
+ * foreshortening (each view's landmarks pulled 4 % towards their centroid along the direction of the
+ * strongest foreshortening) plus 1.5 px of noise; world landmarks exact. `tex(x, y, view)` paints the hand.
+ */
+function tiltedPlaneViews(tex: (x: number, y: number, view: number) => number) {
+  const jit = mulberry32(21);
+  return Array.from({ length: 14 }, (_, k) => {
+    const dir = (k * 2.4) % (2 * Math.PI);
+    const tilt = (22 + 16 * ((k * 0.618) % 1)) * DEG;
+    const pose = { r: mat3Mul(rodrigues([tilt * Math.cos(dir), tilt * Math.sin(dir), 0.2 * Math.sin(k)]), flip), t: [-8 + 2 * (k % 5), 38, 360 + 8 * (k % 4)] as [number, number, number] };
+    const px = Array.from({ length: 21 }, (_, i) => project(pose, shape, i * 3));
+    const cx = px.reduce((a, p) => a + p[0], 0) / 21, cy = px.reduce((a, p) => a + p[1], 0) / 21;
+    const nx = -Math.sin(dir), ny = Math.cos(dir);
+    const landmarks = px.map(([u, v]) => {
+      const d = (u - cx) * nx + (v - cy) * ny;
+      return { x: u - 0.04 * d * nx + 1.5 * (jit() - 0.5) * 2, y: v - 0.04 * d * ny + 1.5 * (jit() - 0.5) * 2 };
+    });
+    const worldLandmarks = Array.from({ length: 21 }, (_, i) => {
+      const c = mat3Apply(pose.r, shape, i * 3);
+      return { x: c[0] / 1000, y: c[1] / 1000, z: c[2] / 1000 };
+    });
+    return { landmarks, worldLandmarks, image: render(pose, (x, y) => tex(x, y, k)) };
+  });
+}
+
 describe('refineLandmarks', () => {
   // Tracker-like landmarks: the true projections plus a few pixels of error that differs per view.
   const jitter = mulberry32(5);
@@ -186,26 +212,7 @@ describe('refineLandmarks', () => {
   });
 
   it('solveIntrinsics follows the landmarks on the images and keeps that solve when it is the more certain', async () => {
-    // 14 tilted views of the printed flat hand; the "tracker" sees too little foreshortening (each view's
-    // landmarks pulled 4 % towards their centroid along the tilt axis' normal) plus 1.5 px of noise.
-    const jit = mulberry32(21);
-    const views = Array.from({ length: 14 }, (_, k) => {
-      const dir = (k * 2.4) % (2 * Math.PI);
-      const tilt = (22 + 16 * ((k * 0.618) % 1)) * DEG;
-      const pose = { r: mat3Mul(rodrigues([tilt * Math.cos(dir), tilt * Math.sin(dir), 0.2 * Math.sin(k)]), flip), t: [-8 + 2 * (k % 5), 38, 360 + 8 * (k % 4)] as [number, number, number] };
-      const px = Array.from({ length: 21 }, (_, i) => project(pose, shape, i * 3));
-      const cx = px.reduce((a, p) => a + p[0], 0) / 21, cy = px.reduce((a, p) => a + p[1], 0) / 21;
-      const nx = -Math.sin(dir), ny = Math.cos(dir); // image direction of the strongest foreshortening
-      const landmarks = px.map(([u, v]) => {
-        const d = (u - cx) * nx + (v - cy) * ny;
-        return { x: u - 0.04 * d * nx + 1.5 * (jit() - 0.5) * 2, y: v - 0.04 * d * ny + 1.5 * (jit() - 0.5) * 2 };
-      });
-      const worldLandmarks = Array.from({ length: 21 }, (_, i) => {
-        const c = mat3Apply(pose.r, shape, i * 3);
-        return { x: c[0] / 1000, y: c[1] / 1000, z: c[2] / 1000 };
-      });
-      return { landmarks, worldLandmarks, image: render(pose, texture) };
-    });
+    const views = tiltedPlaneViews(texture);
     const size = { width: W, height: H };
     const plain = await solveIntrinsics(views.map(({ landmarks, worldLandmarks }) => ({ landmarks, worldLandmarks })), size);
     const followed = await solveIntrinsics(views, size);
@@ -217,5 +224,21 @@ describe('refineLandmarks', () => {
     // landmarks and palm points followed).
     expect(err(followed)).toBeLessThan(0.02);
     expect(err(followed)).toBeLessThan(err(plain));
+  });
+
+  it('solveIntrinsics keeps the solve on the tracker when the followed points do not hold together', async () => {
+    // The print stretches on the hand from view to view (a smooth random warp of 2 mm): patches still
+    // match, but the matched points are not one surface point, so that solve is the less certain one.
+    const AMP = 2;
+    const rnd = mulberry32(4);
+    const warps = Array.from({ length: 14 }, () => ({ p: 2 * Math.PI * rnd(), q: 2 * Math.PI * rnd() }));
+    const views = tiltedPlaneViews((x, y, k) => texture(x + AMP * Math.sin(y / 12 + warps[k]!.p), y + AMP * Math.sin(x / 12 + warps[k]!.q)));
+    const size = { width: W, height: H };
+    const plain = await solveIntrinsics(views.map(({ landmarks, worldLandmarks }) => ({ landmarks, worldLandmarks })), size);
+    const withImages = await solveIntrinsics(views, size);
+    const rf = refineLandmarks(views.map((v) => Float64Array.from(v.landmarks.flatMap((p) => [p.x, p.y]))), views.map((v) => v.image));
+    expect(rf.refined.filter(Boolean).length).toBeGreaterThanOrEqual(8); // so the solve on them was made (16)
+    expect(withImages.refinedLandmarks).toBe(0);
+    expect(withImages.fx).toBe(plain.fx);
   });
 });
