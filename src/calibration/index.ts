@@ -6,6 +6,7 @@
 export * from './solve-intrinsics.js';
 export { refineLandmarks } from './landmark-refine.js';
 export type { GrayImage, RefineOptions, RefineResult } from './landmark-refine.js';
+export { PALM_POINTS, withPalmPoints } from './palm-points.js';
 export { loadOpenCV } from './opencv.js';
 export { normalizeLight, normalizedLightCopy, meanLuma, isDim, lightGain, LIGHT_DEFAULTS } from './light.js';
 export type { ImageLike, LightOptions, LightResult } from './light.js';
