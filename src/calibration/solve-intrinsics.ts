@@ -83,7 +83,11 @@ export interface IntrinsicsSolution {
   method: CalibrationMethod;
   /** Whether the principal point was estimated (true) or fixed (false). */
   principalPointEstimated: boolean;
-  /** 'bundle' with images: how many of the 21 landmarks were followed on the image and used (0 = none, MediaPipe's points used). */
+  /**
+   * 'bundle' with images: how many points (of 31: the 21 landmarks and 10 palm points) were followed on the
+   * image and used by the kept solve; 0 = MediaPipe's points were used (nothing followed, or that solve was
+   * the less certain one).
+   */
   refinedLandmarks: number;
   /**
    * 'bundle': std (deg, per axis) of the prior tying each view's rotation to the tracker's that the final
@@ -147,8 +151,9 @@ export interface SolveIntrinsicsOptions {
    */
   rotationPriorDeg?: number;
   /**
-   * 'bundle': when every view carries an `image`, follow the landmarks on the image (patch matching against
-   * a reference view) and solve on the matched points. Default true; views without images are never refined.
+   * 'bundle': when every view carries an `image`, follow the landmarks and palm points on the image (patch
+   * matching against a reference view), solve on the matched points too, and keep whichever solve has the
+   * smaller fxStd. Default true; views without images are never refined.
    */
   refineLandmarks?: boolean;
   /** 'bundle': fx and fy estimated separately. Default false (fx = fy). */
