@@ -11,6 +11,7 @@
  * are the card's virtual sharp corners, which is what 85.60 x 53.98 mm refers to. Every cv.Mat is freed.
  */
 import { TryOnError } from '../core/errors.js';
+import { bilinear } from '../math/bilinear.js';
 import type { Intrinsics, Vec2 } from '../math/types.js';
 import { ID1_CARD_MM, cardPoseFromCorners, rectangleAspect } from './card-scale.js';
 import { loadOpenCV } from './opencv.js';
@@ -119,16 +120,7 @@ interface Gray {
   height: number;
 }
 
-function sample(g: Gray, x: number, y: number): number {
-  if (x < 0 || y < 0 || x > g.width - 1.001 || y > g.height - 1.001) return NaN;
-  const x0 = Math.floor(x);
-  const y0 = Math.floor(y);
-  const fx = x - x0;
-  const fy = y - y0;
-  const i = y0 * g.width + x0;
-  const d = g.data;
-  return (d[i]! * (1 - fx) + d[i + 1]! * fx) * (1 - fy) + (d[i + g.width]! * (1 - fx) + d[i + g.width + 1]! * fx) * fy;
-}
+const sample = (g: Gray, x: number, y: number): number => bilinear(g.data, g.width, g.height, x, y);
 
 interface Line {
   /** Point on the line and unit direction. */

@@ -15,6 +15,7 @@
  * few views are reported as not refined; the caller decides what to use. Pure TypeScript, no DOM.
  */
 import { choleskyInPlace, choleskySolveInPlace } from './linalg.js';
+import { bilinear } from '../math/bilinear.js';
 import type { GrayImage } from '../math/types.js';
 
 export type { GrayImage };
@@ -44,20 +45,8 @@ export interface RefineResult {
 /** Rounds of matching from already matched views (each can reach views the previous one could not). */
 const CHAIN_ROUNDS = 3;
 
-/** Bilinear sample in frame coordinates; NaN outside the image. */
-function sample(img: GrayImage, x: number, y: number): number {
-  const fx = x - (img.x0 ?? 0);
-  const fy = y - (img.y0 ?? 0);
-  const ix = Math.floor(fx);
-  const iy = Math.floor(fy);
-  if (ix < 0 || iy < 0 || ix + 1 >= img.width || iy + 1 >= img.height) return NaN;
-  const ax = fx - ix;
-  const ay = fy - iy;
-  const w = img.width;
-  const d = img.data;
-  const o = iy * w + ix;
-  return (d[o]! * (1 - ax) + d[o + 1]! * ax) * (1 - ay) + (d[o + w]! * (1 - ax) + d[o + w + 1]! * ax) * ay;
-}
+/** Bilinear sample in frame coordinates (the crop's offset applied); NaN outside the image. */
+const sample = (img: GrayImage, x: number, y: number): number => bilinear(img.data, img.width, img.height, x - (img.x0 ?? 0), y - (img.y0 ?? 0));
 
 /**
  * Local affine map from the reference view's image to view v's around reference point (mx, my): weighted
