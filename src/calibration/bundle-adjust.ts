@@ -242,8 +242,8 @@ interface Normal {
   V: Float64Array[]; // per view 36
   W: Float64Array[]; // per view 6 x ng
   bv: Float64Array[]; // per view 6
-  /** Per view, its data's share of bg (ng): the cluster scores of the robust covariance. */
-  bgv: Float64Array[];
+  /** Per view, its data's share of bg (ng), for the robust covariance: set only for the covariance's evaluation. */
+  bgv?: Float64Array[];
   cost: number;
   sumWE2: number;
   count: number;
@@ -273,7 +273,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
     const V = normal?.V[v];
     const W = normal?.W[v];
     const bv = normal?.bv[v];
-    const bgv = normal?.bgv[v];
+    const bgv = normal?.bgv?.[v];
     for (let gi = 0; gi < groups.length; gi++) {
       const g = groups[gi]!;
       const k = g.points.length;
@@ -357,7 +357,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
           const jp = J[row + p]! * w;
           if (jp === 0) continue;
           bg[gp]! -= J[row + p]! * we;
-          bgv![gp]! -= J[row + p]! * we;
+          if (bgv) bgv[gp]! -= J[row + p]! * we;
           for (let q = 0; q < po; q++) {
             const gq = gIdx[q]!;
             if (gq >= 0) U[gp * ng + gq]! += jp * J[row + q]!;
@@ -426,7 +426,6 @@ function newNormal(lay: Layout, views: number): Normal {
     V: Array.from({ length: views }, () => new Float64Array(36)),
     W: Array.from({ length: views }, () => new Float64Array(6 * lay.ng)),
     bv: Array.from({ length: views }, () => new Float64Array(6)),
-    bgv: Array.from({ length: views }, () => new Float64Array(lay.ng)),
     cost: 0,
     sumWE2: 0,
     count: 0,
@@ -439,7 +438,7 @@ function resetNormal(n: Normal): void {
   for (const a of n.V) a.fill(0);
   for (const a of n.W) a.fill(0);
   for (const a of n.bv) a.fill(0);
-  for (const a of n.bgv) a.fill(0);
+  for (const a of n.bgv ?? []) a.fill(0);
 }
 
 /**
@@ -459,7 +458,7 @@ function viewScores(n: Normal, lay: Layout): Float64Array[] | null {
     // y = V^-1 b (two triangular solves), then s = g - W^T y.
     y.set(n.bv[v]!);
     choleskySolveInPlace(L, 6, y);
-    const sv = Float64Array.from(n.bgv[v]!);
+    const sv = Float64Array.from(n.bgv![v]!);
     const W = n.W[v]!;
     for (let p = 0; p < 6; p++) {
       const yp = y[p]!;
@@ -614,6 +613,8 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
   if (o.covariance === false || lay.nI === 0) {
     cost = evaluate(s, data, o, lay, wh, null);
   } else {
+    // The views' own gradients are kept only here, for the cluster-robust covariance (not every iteration).
+    normal.bgv = Array.from({ length: views }, () => new Float64Array(lay.ng));
     resetNormal(normal);
     cost = evaluate(s, data, o, lay, wh, normal);
     const nParams = lay.nI + 6 * views; // the shape's 63 unknowns are matched by its 63 prior rows

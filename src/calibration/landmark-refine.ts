@@ -300,9 +300,12 @@ function refineAtLevel(observed: readonly Float64Array[], images: readonly GrayI
    * affine map between the two views' `guide` points, searched within R px of the predicted position by
    * normalised cross-correlation, then refined (affine Lucas-Kanade when `subPixel`). Null when not trusted.
    */
-  const matchInto = (src: number, sx: number, sy: number, dst: number, guide: readonly Float64Array[], R: number, subPixel: boolean): [number, number] | null => {
+  const mapAt = (guide: readonly Float64Array[], src: number, dst: number, sx: number, sy: number) => localAffine(guide[src]!, guide[dst]!, sx, sy, span * 0.6);
+  const matchInto = (
+    src: number, sx: number, sy: number, dst: number, guide: readonly Float64Array[], R: number, subPixel: boolean,
+    aff = mapAt(guide, src, dst, sx, sy),
+  ): [number, number] | null => {
     const srcImg = images[src]!, img = images[dst]!;
-    const aff = localAffine(guide[src]!, guide[dst]!, sx, sy, span * 0.6);
     if (!aff) return null;
     const [a, b, tx, c, d, ty] = aff as [number, number, number, number, number, number];
     const det = a * d - b * c;
@@ -382,14 +385,14 @@ function refineAtLevel(observed: readonly Float64Array[], images: readonly GrayI
         let added = 0;
         for (let v = 0; v < views; v++) {
           if (v === ref || !Number.isNaN(out[v]![i * 2]!)) continue;
-          let src = -1, bestAnis = Infinity;
+          let src = -1, bestAnis = Infinity, bestMap: number[] | null = null;
           for (let w = 0; w < views; w++) {
             if (w === v || Number.isNaN(out[w]![i * 2]!)) continue;
-            const aff = localAffine(guide[w]!, guide[v]!, out[w]![i * 2]!, out[w]![i * 2 + 1]!, span * 0.6);
+            const aff = mapAt(guide, w, v, out[w]![i * 2]!, out[w]![i * 2 + 1]!);
             const an = aff ? anisotropy(aff) : Infinity;
-            if (an < bestAnis) { bestAnis = an; src = w; }
+            if (an < bestAnis) { bestAnis = an; src = w; bestMap = aff; }
           }
-          if (src >= 0 && bestAnis <= maxAnisotropy && found(v, matchInto(src, out[src]![i * 2]!, out[src]![i * 2 + 1]!, v, guide, R, subPixel))) added++;
+          if (src >= 0 && bestAnis <= maxAnisotropy && found(v, matchInto(src, out[src]![i * 2]!, out[src]![i * 2 + 1]!, v, guide, R, subPixel, bestMap))) added++;
         }
         if (!added) break;
       }
