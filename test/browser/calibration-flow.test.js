@@ -2,7 +2,7 @@
 // views through a known K) stream into the viewer as a live MediaStream (canvas.captureStream), the real
 // HandLandmarker runs in the viewer's worker, the capture logic accepts and rejects frames, the overlay
 // guides, the solver runs, and the result is stored and put in force. The solver's accuracy on tracker
-// output is the subject of calibration-e2e.acceptance.js; here the flow itself is under test.
+// output is the subject of calibration-e2e.test.js; here the flow itself is under test.
 import '/dist/define.js';
 import { assert, assertEqual } from './helpers/assert.js';
 import { mulberry32, openHandArticulation, tiltedPoses } from './helpers/hand-poses.js';

@@ -195,9 +195,10 @@ describe('syntheticCalibrationSet (world landmarks)', () => {
 });
 
 describe('solveIntrinsics on real MediaPipe output (test/fixtures/calibration-mediapipe-views.json)', () => {
-  // HandLandmarker (tasks-vision 1.2.3, full model) on 24 rendered views of the rigged hand, dumped from
-  // test/browser/calibration-e2e.acceptance.js. Its world landmarks' orientation is off by 15-22 deg per axis
-  // (systematically too little tilt): the 5 deg rotation prior must be detected as wrong and dropped.
+  // HandLandmarker (tasks-vision 1.2.3, full model) on 24 rendered views of the rigged hand, dumped from an
+  // earlier test/browser/calibration-e2e.test.js (before the hand had a forearm). Its world landmarks'
+  // orientation is off by 15-22 deg per axis (systematically too little tilt): the 5 deg rotation prior must
+  // be detected as wrong and dropped.
   const fixture = JSON.parse(readFileSync(new URL('../fixtures/calibration-mediapipe-views.json', import.meta.url), 'utf8')) as {
     name: string;
     K: { width: number; height: number; fx: number };
@@ -213,7 +214,8 @@ describe('solveIntrinsics on real MediaPipe output (test/fixtures/calibration-me
     const errForced = Math.abs(forced.fx / s.K.fx - 1);
     // Measured (joint articulation model): 5.4 % +/- 3.4 % and 10.4 % +/- 4.0 %; forced prior 8.4 % and 27 %.
     // 24 views of MediaPipe's landmarks leave a 3-4 % uncertainty: the error must lie within what the
-    // solver reports, and checking the prior must never make it worse. The e2e bound (3 %) is not met: see docs.
+    // solver reports, and checking the prior must never make it worse. 24 views are too few for the e2e
+    // bound (3 %); the e2e test uses 96.
     expect(errAuto).toBeLessThan((3 * auto.fxStd) / s.K.fx);
     expect(errAuto).toBeLessThan(errForced);
   });

@@ -1,4 +1,4 @@
-// Seeded pose generators for the calibration end-to-end test (test/browser/calibration-e2e.acceptance.js):
+// Seeded pose generators for the calibration end-to-end test (test/browser/calibration-e2e.test.js):
 // hand (or hand-photo) poses in front of a camera of known K, spread across the view, at 25-50 cm, tilted
 // by 20-45 degrees in directions that sweep the full circle, plus in-plane roll; and per-pose finger
 // articulation for the rigged 3D hand (small random flex and spread around an open hand).

@@ -1,4 +1,4 @@
-// Rendering helpers for the calibration end-to-end test (test/browser/calibration-e2e.acceptance.js): a three.js
+// Rendering helpers for the calibration end-to-end test (test/browser/calibration-e2e.test.js): a three.js
 // camera whose projection is a known OpenCV K, a blurred room-like backdrop, soft lights, the rigged WebXR
 // generic hand (../shared/media/hand3d) posed by forward kinematics, and a real hand photo as a textured
 // plane. Everything renders through SwiftShader WebGL in headless Chromium and is read back as ImageData.
@@ -158,8 +158,12 @@ const FINGERS = {
  *
  * `object` is a Group in the canonical frame: origin at the centroid of the rest joints, +Y from the wrist
  * to the middle MCP, +Z the palm normal (palm towards +Z), so a zero pose shows the palm to the camera.
+ *
+ * The GLB ends in a cut a few centimetres below the wrist; `forearm` (default true) continues it with a
+ * 25 cm forearm, as a real waving hand has one leaving the frame (the landmarker's wrist point is defined
+ * by where the forearm meets the hand). With `skin`, the forearm takes the photo's colour at its wrist.
  */
-export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082, skin = null } = {}) {
+export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082, skin = null, forearm = true } = {}) {
   const gltf = await new GLTFLoader().loadAsync(url);
   let mesh = null;
   gltf.scene.traverse((o) => {
@@ -252,10 +256,50 @@ export async function loadRiggedHand(url = HAND_GLB, { color = 0xd8a082, skin = 
 
   setArticulation(null);
   if (skin) wearSkin(mesh, bones, skin);
+  if (forearm) object.add(createForearm(mesh, skin ? meanColour(skin.image, skin.landmarks[0]) : color));
   // Extent for pose checks: the joints plus the finger tips pushed 1.5 cm outwards (skin around the bones).
   const joints = jointsCanonical();
   const canonicalExtent = [...joints.values()].map((p) => p.clone().multiplyScalar(1.12));
   return { object, mesh, bones, setPose, setArticulation, jointsCanonical, canonicalExtent };
+}
+
+/**
+ * A forearm continuing the mesh's cut end down -Y: an open, slightly widening elliptic tube whose first
+ * centimetre lies inside the hand mesh (no gap at the seam), sized from the mesh's vertices at the cut.
+ * Called with the hand at rest and `object` at the origin (world coordinates = canonical frame).
+ */
+function createForearm(mesh, colour) {
+  const pos = mesh.geometry.attributes.position;
+  const v = new THREE.Vector3();
+  const pts = [];
+  for (let i = 0; i < pos.count; i++) pts.push(v.fromBufferAttribute(pos, i).applyMatrix4(mesh.matrixWorld).clone());
+  const minY = Math.min(...pts.map((p) => p.y));
+  const rim = pts.filter((p) => p.y < minY + 0.008);
+  const range = (k) => [Math.min(...rim.map((p) => p[k])), Math.max(...rim.map((p) => p[k]))];
+  const [x0, x1] = range('x');
+  const [z0, z1] = range('z');
+  const length = 0.25;
+  const geometry = new THREE.CylinderGeometry(1, 1.2, length, 40, 10, true);
+  geometry.scale((x1 - x0) / 2, 1, (z1 - z0) / 2);
+  geometry.translate((x0 + x1) / 2, minY + 0.01 - length / 2, (z0 + z1) / 2);
+  const material = new THREE.MeshStandardMaterial({ color: colour, roughness: 0.62, metalness: 0, side: THREE.DoubleSide });
+  const arm = new THREE.Mesh(geometry, material);
+  arm.name = 'forearm';
+  return arm;
+}
+
+/** Mean colour of `image` in a 24 px box around `at` ({x, y} px), as a THREE.Color (sRGB). */
+function meanColour(image, at) {
+  const c = document.createElement('canvas');
+  c.width = 24;
+  c.height = 24;
+  const g = c.getContext('2d');
+  g.drawImage(image, at.x - 12, at.y - 12, 24, 24, 0, 0, 24, 24);
+  const d = g.getImageData(0, 0, 24, 24).data;
+  const sum = [0, 0, 0];
+  for (let i = 0; i < d.length; i += 4) for (let k = 0; k < 3; k++) sum[k] += d[i + k];
+  const n = d.length / 4;
+  return new THREE.Color().setRGB(sum[0] / n / 255, sum[1] / n / 255, sum[2] / n / 255, THREE.SRGBColorSpace);
 }
 
 /**

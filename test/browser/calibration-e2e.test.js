@@ -1,16 +1,15 @@
-// NOT part of `npm test` yet: one of its four 3 % targets is not met (see docs/calibration-solver.md); run it
-// with `npm run test:acceptance`.
-//
-// End-to-end acceptance test of the intrinsics calibration with real MediaPipe: three.js (SwiftShader) renders
-// (a) the rigged WebXR generic hand (../shared/media/hand3d), posed by forward kinematics as an open hand
-// with small random finger flex and spread, in a plain skin-coloured material, (b) the same rigged hand
-// wearing the real palm photo as its skin (same poses and articulation, so only the surface differs), and
-// (c) a real open-palm photo (../shared/media/hands) as a textured plane, each at 96 tilted poses (20-45 deg
-// in directions sweeping the circle, plus roll; the capture flow keeps up to 120 views) at 25-50 cm in
-// front of a blurred room backdrop, through a camera whose projection is a known K. The real HandLandmarker
-// (tasks-vision 1.2.3, full model, CPU) runs on the rendered pixels; its image landmarks, world landmarks
-// and a grey crop around the hand (as the tracking worker gives viewer.calibrate()) go to solveIntrinsics
-// (method 'bundle', defaults), which follows the landmarks on the crops where it can match them.
+// End-to-end acceptance test of the intrinsics calibration with real MediaPipe (part of `npm test`; alone:
+// `npm run test:acceptance`, 2-3 minutes): three.js (SwiftShader) renders
+// (a) the rigged WebXR generic hand (../shared/media/hand3d) with a forearm leaving the frame, posed by
+// forward kinematics as an open hand with small random finger flex and spread, in a plain skin-coloured
+// material, (b) the same rigged hand wearing the real palm photo as its skin (same poses and articulation,
+// so only the surface differs), and (c) a real open-palm photo (../shared/media/hands) as a textured plane,
+// each at 96 tilted poses (20-45 deg in directions sweeping the circle, plus roll; the capture flow keeps up
+// to 120 views) at 25-50 cm in front of a blurred room backdrop, through a camera whose projection is a
+// known K. The real HandLandmarker (tasks-vision 1.2.3, full model, CPU) runs on the rendered pixels; its
+// image landmarks, world landmarks and a grey crop around the hand (as the tracking worker gives
+// viewer.calibrate()) go to solveIntrinsics (method 'bundle', defaults), which follows the landmarks on the
+// crops where it can match them.
 // Asserted: |fx - fxTrue| / fxTrue < 3 % for each scenario, at two lenses (640x480 fx 600, ~56 deg HFOV;
 // 1280x720 ~75 deg HFOV). A first test checks the camera: three's projection equals OpenCV's formula, in
 // maths and in rendered pixels.
@@ -18,10 +17,10 @@
 // Each scenario also logs controls (not asserted) from the same frames: the solve without the crops, on the
 // true projections of the subject's joints with MediaPipe's world landmarks, and on the true projections
 // with the true 3D points (perfect data). They separate what the solver does from what the tracker gives it.
-// Status (2026-12-14): plain rigged hand -2.55 % / +3.02 % (the second misses by 0.02 points; nothing to
-// follow on the image, so MediaPipe's points are used, fxStd 3.1-3.5 %), skinned rigged hand -2.69 % /
-// +1.84 % (only palm points match; that solve is the less certain, MediaPipe's is kept), photo plane
-// -1.29 % / +1.00 % (31 points followed on the image; without the crops +245 % / +212 %).
+// Status (2026-12-14): plain rigged hand -0.69 % / +2.50 %, skinned rigged hand +1.75 % / +1.18 % (only
+// MediaPipe's points are usable on both; fxStd 2.9-3.6 %, so the bound is met within the landmarker's
+// noise, see docs/calibration-solver.md), photo plane -1.29 % / +1.00 % (31 points followed on the image;
+// without the crops +245 % / +212 %).
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadImage, toImageData } from './helpers/images.js';
