@@ -2,11 +2,13 @@
  * The tracking worker: MediaPipe inference off the main thread so rendering never waits for it. Built as
  * one classic script (dist/tracking-worker.js) with tasks-vision inside, because MediaPipe's wasm loader
  * needs `importScripts`. Frames arrive as transferred ImageBitmaps; results go back as plain arrays in
- * source pixels. Nothing leaves the device: the worker only fetches the model and wasm files.
+ * source pixels. Nothing leaves the device: the worker only fetches the model and wasm files, and a network
+ * guard refuses every other request (tasks-vision's usage telemetry included).
  */
 import { FaceLandmarker, FilesetResolver, HandLandmarker } from '@mediapipe/tasks-vision';
 import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../../calibration/light.js';
 import { grayHandCrop } from '../hand-crop.js';
+import { assetAllowList, installNetworkGuard } from './network-guard.js';
 import type { FromWorker, ToWorker, TrackedFace, TrackedHand, TrackerFrame, TrackerInit } from '../protocol.js';
 
 interface WorkerScope {
@@ -25,6 +27,7 @@ let context: OffscreenCanvasRenderingContext2D | null = null;
 let probe: OffscreenCanvasRenderingContext2D | null = null;
 let dim = false;
 let frameCount = 0;
+let toldBlocked = false;
 
 class AssetError extends Error {
   constructor(readonly url: string, message: string) {
@@ -45,6 +48,15 @@ async function fetchModel(url: string): Promise<Uint8Array> {
 
 async function initialise(init: TrackerInit): Promise<void> {
   config = init;
+  // Before tasks-vision starts: its telemetry POSTs are refused from the first one on.
+  installNetworkGuard({
+    allow: assetAllowList([init.faceModelUrl, init.handModelUrl], [init.wasmBase], (globalThis as { location?: { href: string } }).location?.href ?? 'http://localhost/'),
+    onBlocked: (method, url) => {
+      if (toldBlocked) return;
+      toldBlocked = true;
+      console.info(`TrueSize Try-On: refused ${method} ${new URL(url).origin} from the tracking worker; it only fetches its own model and wasm files (docs/self-hosting.md).`);
+    },
+  });
   const [faceModel, handModel] = await Promise.all([
     init.faceModelUrl ? fetchModel(init.faceModelUrl) : Promise.resolve(null),
     init.handModelUrl ? fetchModel(init.handModelUrl) : Promise.resolve(null),
