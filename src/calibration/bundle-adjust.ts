@@ -68,7 +68,8 @@ export interface BundleResult {
   iterations: number;
   /**
    * Covariance of [intrinsics...] (free ones, in the order fx|f, fy, cx, cy): the model-based one (scaled by
-   * the residual variance) or the cluster-robust one (views as clusters), whichever gives f the larger variance.
+   * the residual variance) or a cluster-robust one (views as clusters, or views and articulation groups),
+   * whichever gives f the largest variance.
    */
   intrinsicsCov: Float64Array | null;
   /** Names of the free intrinsics, in the order of intrinsicsCov. */
@@ -242,8 +243,12 @@ interface Normal {
   V: Float64Array[]; // per view 36
   W: Float64Array[]; // per view 6 x ng
   bv: Float64Array[]; // per view 6
-  /** Per view, its data's share of bg (ng), for the robust covariance: set only for the covariance's evaluation. */
-  bgv?: Float64Array[];
+  /**
+   * Per view, each articulation group's share of bg (groups x ng) and of bv (groups x 6), for the robust
+   * covariance: set only for the covariance's evaluation.
+   */
+  bgg?: Float64Array[];
+  bvg?: Float64Array[];
   cost: number;
   sumWE2: number;
   count: number;
@@ -273,7 +278,8 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
     const V = normal?.V[v];
     const W = normal?.W[v];
     const bv = normal?.bv[v];
-    const bgv = normal?.bgv?.[v];
+    const bgg = normal?.bgg?.[v];
+    const bvg = normal?.bvg?.[v];
     for (let gi = 0; gi < groups.length; gi++) {
       const g = groups[gi]!;
       const k = g.points.length;
@@ -357,7 +363,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
           const jp = J[row + p]! * w;
           if (jp === 0) continue;
           bg[gp]! -= J[row + p]! * we;
-          if (bgv) bgv[gp]! -= J[row + p]! * we;
+          if (bgg) bgg[gi * ng + gp]! -= J[row + p]! * we;
           for (let q = 0; q < po; q++) {
             const gq = gIdx[q]!;
             if (gq >= 0) U[gp * ng + gq]! += jp * J[row + q]!;
@@ -367,6 +373,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
         for (let p = 0; p < 6; p++) {
           const jp = J[row + po + p]! * w;
           bv![p]! -= J[row + po + p]! * we;
+          if (bvg) bvg[gi * 6 + p]! -= J[row + po + p]! * we;
           for (let q = 0; q < 6; q++) V![p * 6 + q]! += jp * J[row + po + q]!;
         }
       }
@@ -438,36 +445,47 @@ function resetNormal(n: Normal): void {
   for (const a of n.V) a.fill(0);
   for (const a of n.W) a.fill(0);
   for (const a of n.bv) a.fill(0);
-  for (const a of n.bgv ?? []) a.fill(0);
+  for (const a of n.bgg ?? []) a.fill(0);
+  for (const a of n.bvg ?? []) a.fill(0);
 }
 
 /**
- * Per-view scores of the global unknowns with the view's pose eliminated: s_v = g_v - W_v^T V_v^-1 b_v
- * (g_v: the view's share of the globals' gradient, b_v its pose gradient), at the undamped solution.
- * Their spread is what the views really say about the globals, errors correlated within a view included.
+ * Scores of the global unknowns with each view's pose eliminated, at the undamped solution: per view,
+ * s_v = g_v - W_v^T V_v^-1 b_v (g_v: the view's share of the globals' gradient, b_v its pose gradient, the
+ * view's own prior terms included), and per (view, articulation group) the group's share of it,
+ * s_vg = g_vg - W_v^T V_v^-1 b_vg. Their spread is what the data really say about the globals: errors
+ * correlated within a view, or within a point across views, included. `cells[v]` holds G x ng numbers.
  */
-function viewScores(n: Normal, lay: Layout): Float64Array[] | null {
+function clusterScores(n: Normal, lay: Layout, G: number): { views: Float64Array[]; cells: Float64Array[] } | null {
   const ng = lay.ng;
-  const out: Float64Array[] = [];
+  const views: Float64Array[] = [];
+  const cells: Float64Array[] = [];
   const L = new Float64Array(36);
   const y = new Float64Array(6);
+  // s -= W^T V^-1 b, with L the Cholesky factor of V (two triangular solves).
+  const eliminate = (s: Float64Array, offset: number, W: Float64Array, b: Float64Array) => {
+    y.set(b);
+    choleskySolveInPlace(L, 6, y);
+    for (let p = 0; p < 6; p++) {
+      const yp = y[p]!;
+      if (yp !== 0) for (let q = 0; q < ng; q++) s[offset + q]! -= W[p * ng + q]! * yp;
+    }
+  };
   for (let v = 0; v < n.V.length; v++) {
     L.set(n.V[v]!);
     for (let i = 0; i < 6; i++) L[i * 6 + i]! += 1e-9;
     if (!choleskyInPlace(L, 6)) return null;
-    // y = V^-1 b (two triangular solves), then s = g - W^T y.
-    y.set(n.bv[v]!);
-    choleskySolveInPlace(L, 6, y);
-    const sv = Float64Array.from(n.bgv![v]!);
     const W = n.W[v]!;
-    for (let p = 0; p < 6; p++) {
-      const yp = y[p]!;
-      if (yp === 0) continue;
-      for (let g = 0; g < ng; g++) sv[g]! -= W[p * ng + g]! * yp;
-    }
-    out.push(sv);
+    const gg = n.bgg![v]!;
+    const sv = new Float64Array(ng);
+    for (let g = 0; g < G; g++) for (let q = 0; q < ng; q++) sv[q]! += gg[g * ng + q]!;
+    eliminate(sv, 0, W, n.bv[v]!);
+    const sc = Float64Array.from(gg);
+    for (let g = 0; g < G; g++) eliminate(sc, g * ng, W, n.bvg![v]!.subarray(g * 6, g * 6 + 6));
+    views.push(sv);
+    cells.push(sc);
   }
-  return out;
+  return { views, cells };
 }
 
 /**
@@ -613,8 +631,11 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
   if (o.covariance === false || lay.nI === 0) {
     cost = evaluate(s, data, o, lay, wh, null);
   } else {
-    // The views' own gradients are kept only here, for the cluster-robust covariance (not every iteration).
-    normal.bgv = Array.from({ length: views }, () => new Float64Array(lay.ng));
+    // The (view, group) shares of the gradient are kept only here, for the cluster-robust covariance (not
+    // every iteration).
+    const G = groupsOf(data).length;
+    normal.bgg = Array.from({ length: views }, () => new Float64Array(G * lay.ng));
+    normal.bvg = Array.from({ length: views }, () => new Float64Array(G * 6));
     resetNormal(normal);
     cost = evaluate(s, data, o, lay, wh, normal);
     const nParams = lay.nI + 6 * views; // the shape's 63 unknowns are matched by its 63 prior rows
@@ -631,28 +652,60 @@ export function bundleAdjust(initial: BundleState, data: BundleData, o: BundleOp
         cols.push(col);
         for (let a = 0; a < nI; a++) intrinsicsCov[a * nI + b] = col[a]! * sigma2;
       }
-      // Cluster-robust (sandwich) covariance, clusters = views: H^-1 (sum_v s_v s_v^T) H^-1. A tracker's
-      // errors are correlated within a frame (a whole finger or palm off together), which the model-based
-      // covariance counts as independent evidence; on real MediaPipe views it was 1.6x too confident (by
-      // bootstrap). On the synthetic sets (independent noise) the two agree on average, but the sandwich
-      // is noisy with few views, so whichever says f is less certain is reported: the capture flow stops
-      // on fxStd, and stopping early is the worse mistake.
-      const scores = views > 1 ? viewScores(normal, lay) : null;
+      // Cluster-robust (sandwich) covariance: H^-1 (sum over clusters of s s^T) H^-1. A tracker's errors are
+      // correlated within a frame (a whole finger or palm off together), which the model-based covariance
+      // counts as independent evidence; on real MediaPipe views it was 1.6x too confident (by bootstrap).
+      // Errors can also persist for a point across views: a followed patch that drifts the same way as the
+      // hand tilts, a tracker's per-landmark bias that follows the pose. On a photo plane whose points were
+      // followed to 0.45 px, f was 1.3 % off with a one-way fxStd of 0.16 %. Two-way clustering (views and
+      // articulation groups: V_views + V_groups - V_cells, Cameron, Gelbach and Miller 2011) counts both.
+      // On the synthetic sets (independent noise) all agree on average, but the sandwiches are noisy with few
+      // clusters, so whichever says f is least certain is reported: the capture flow stops on fxStd, and
+      // stopping early is the worse mistake.
+      const scores = views > 1 ? clusterScores(normal, lay, G) : null;
       if (scores) {
-        const sand = new Float64Array(nI * nI);
-        const proj = new Float64Array(nI);
-        for (const sv of scores) {
+        // Projected on the intrinsics (H^-1 columns . s), then summed as outer products.
+        const project = (s: Float64Array, offset: number, out: Float64Array) => {
           for (let a = 0; a < nI; a++) {
             let x = 0;
             const col = cols[a]!;
-            for (let g = 0; g < lay.ng; g++) x += col[g]! * sv[g]!;
-            proj[a] = x;
+            for (let q = 0; q < lay.ng; q++) x += col[q]! * s[offset + q]!;
+            out[a] = x;
           }
-          for (let a = 0; a < nI; a++) for (let b = 0; b < nI; b++) sand[a * nI + b]! += proj[a]! * proj[b]!;
+        };
+        const addOuter = (acc: Float64Array, x: Float64Array) => {
+          for (let a = 0; a < nI; a++) for (let b = 0; b < nI; b++) acc[a * nI + b]! += x[a]! * x[b]!;
+        };
+        const byView = new Float64Array(nI * nI);
+        const byGroup = new Float64Array(nI * nI);
+        const byCell = new Float64Array(nI * nI);
+        const x = new Float64Array(nI);
+        const groupSums = Array.from({ length: G }, () => new Float64Array(nI));
+        for (let v = 0; v < views; v++) {
+          project(scores.views[v]!, 0, x);
+          addOuter(byView, x);
+          for (let g = 0; g < G; g++) {
+            project(scores.cells[v]!, g * lay.ng, x);
+            addOuter(byCell, x);
+            for (let a = 0; a < nI; a++) groupSums[g]![a]! += x[a]!;
+          }
         }
-        // Small-sample correction (CR1): clusters / (clusters - 1) x observations / (observations - parameters).
-        const corr = (views / (views - 1)) * (normal.count > nParams ? normal.count / (normal.count - nParams) : 1);
-        if (sand[0]! * corr > intrinsicsCov[0]!) for (let k = 0; k < nI * nI; k++) intrinsicsCov[k] = sand[k]! * corr;
+        let groups = 0;
+        for (const sg of groupSums) {
+          if (!sg.some((u) => u !== 0)) continue; // a group no view observes
+          addOuter(byGroup, sg);
+          groups++;
+        }
+        // Small-sample corrections (CR1): clusters / (clusters - 1) x observations / (observations - parameters).
+        const obsCorr = normal.count > nParams ? normal.count / (normal.count - nParams) : 1;
+        const cv = (views / (views - 1)) * obsCorr;
+        const oneWay = byView.map((u) => u * cv);
+        if (oneWay[0]! > intrinsicsCov[0]!) intrinsicsCov.set(oneWay);
+        if (groups > 1) {
+          const cg = (groups / (groups - 1)) * obsCorr;
+          const twoWay = byView.map((u, k) => u * cv + byGroup[k]! * cg - byCell[k]! * obsCorr);
+          if (twoWay[0]! > intrinsicsCov[0]!) intrinsicsCov.set(twoWay);
+        }
       }
     }
   }

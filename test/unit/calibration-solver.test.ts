@@ -136,6 +136,31 @@ describe('solveIntrinsics (bundle)', () => {
     expect(rmsZ).toBeLessThan(1.4);
   });
 
+  it('fxStd holds when a point errs the same way across views (two-way cluster-robust covariance)', async () => {
+    // Each landmark gets its own fixed error map: it shifts by up to 7.5 px with where the hand is in the
+    // frame, the same way in every view (as a followed patch that drifts with the view, or a tracker's
+    // per-landmark bias that follows the pose). Clustering by views alone counts the views as independent
+    // evidence about that shift; clustering by views and articulation groups does not.
+    const z: number[] = [];
+    for (let seed = 1; seed <= 14; seed++) {
+      const set = syntheticCalibrationSet({ seed, pixelNoise: 1 });
+      let state = seed * 7 + 1;
+      const rand = () => ((state = (state * 16807) % 2147483647) / 2147483647);
+      const { width, height } = set.imageSize;
+      const maps = Array.from({ length: 21 }, () => [rand() - 0.5, rand() - 0.5, rand() - 0.5, rand() - 0.5]);
+      const views = set.views.map((v) => {
+        const u = (v.landmarks.reduce((a, p) => a + p.x, 0) / 21 - width / 2) / width;
+        const w = (v.landmarks.reduce((a, p) => a + p.y, 0) / 21 - height / 2) / height;
+        return { ...v, landmarks: v.landmarks.map((p, k) => ({ x: p.x + 15 * (maps[k]![0]! * u + maps[k]![1]! * w), y: p.y + 15 * (maps[k]![2]! * u + maps[k]![3]! * w) })) };
+      });
+      const r = await solveIntrinsics(views, set.imageSize);
+      z.push((r.fx - set.truth.fx) / r.fxStd);
+    }
+    const rmsZ = Math.sqrt(z.reduce((a, b) => a + b * b, 0) / z.length);
+    // Measured: 1.28 (clustered by views only: 1.55).
+    expect(rmsZ).toBeLessThan(1.4);
+  });
+
   it('rejects a bad image size as invalid-argument', async () => {
     const e = await rejection(solveIntrinsics([], { width: 0, height: 480 }));
     expect(e.code).toBe('invalid-argument');
