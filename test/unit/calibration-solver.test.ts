@@ -102,17 +102,29 @@ describe('solveIntrinsics (bundle)', () => {
     expect(await width(3, 1, { rotationPriorDeg: 4 })).toBe(4); // given explicitly: used as is
   });
 
-  it('fxStd holds when the tracker errs coherently within a frame (cluster-robust covariance)', async () => {
-    // Each frame's landmarks get a random keystone (a projective stretch about their centroid, as a tracker
-    // that misjudges the whole hand's foreshortening at once): errors correlated within the frame, and
-    // along what f explains. Counting every landmark as independent evidence, the model-based fxStd is
-    // then about half what it should be.
+  /**
+   * RMS of (fx error) / fxStd over synthetic sets 1-14 whose landmarks `perturb` changes (given the set and
+   * a seeded uniform generator): about 1 when fxStd is honest about that kind of error.
+   */
+  async function rmsZ(perturb: (set: ReturnType<typeof syntheticCalibrationSet>, rand: () => number) => HandView[]): Promise<number> {
     const z: number[] = [];
     for (let seed = 1; seed <= 14; seed++) {
       const set = syntheticCalibrationSet({ seed, pixelNoise: 1 });
       let state = seed * 7 + 1;
       const rand = () => ((state = (state * 16807) % 2147483647) / 2147483647);
-      const views = set.views.map((v) => {
+      const r = await solveIntrinsics(perturb(set, rand), set.imageSize);
+      z.push((r.fx - set.truth.fx) / r.fxStd);
+    }
+    return Math.sqrt(z.reduce((a, b) => a + b * b, 0) / z.length);
+  }
+
+  it('fxStd holds when the tracker errs coherently within a frame (cluster-robust covariance)', async () => {
+    // Each frame's landmarks get a random keystone (a projective stretch about their centroid, as a tracker
+    // that misjudges the whole hand's foreshortening at once): errors correlated within the frame, and
+    // along what f explains. Counting every landmark as independent evidence, the model-based fxStd is
+    // then about half what it should be.
+    const z = await rmsZ((set, rand) =>
+      set.views.map((v) => {
         const cx = v.landmarks.reduce((a, p) => a + p.x, 0) / v.landmarks.length;
         const cy = v.landmarks.reduce((a, p) => a + p.y, 0) / v.landmarks.length;
         const size = Math.max(...v.landmarks.map((p) => Math.hypot(p.x - cx, p.y - cy)));
@@ -127,13 +139,10 @@ describe('solveIntrinsics (bundle)', () => {
             return { x: cx + (p.x - cx) * w, y: cy + (p.y - cy) * w };
           }),
         };
-      });
-      const r = await solveIntrinsics(views, set.imageSize);
-      z.push((r.fx - set.truth.fx) / r.fxStd);
-    }
-    const rmsZ = Math.sqrt(z.reduce((a, b) => a + b * b, 0) / z.length);
+      }),
+    );
     // Measured: 0.96 (the model-based covariance alone: 2.10).
-    expect(rmsZ).toBeLessThan(1.4);
+    expect(z).toBeLessThan(1.4);
   });
 
   it('fxStd holds when a point errs the same way across views (two-way cluster-robust covariance)', async () => {
@@ -141,24 +150,17 @@ describe('solveIntrinsics (bundle)', () => {
     // frame, the same way in every view (as a followed patch that drifts with the view, or a tracker's
     // per-landmark bias that follows the pose). Clustering by views alone counts the views as independent
     // evidence about that shift; clustering by views and articulation groups does not.
-    const z: number[] = [];
-    for (let seed = 1; seed <= 14; seed++) {
-      const set = syntheticCalibrationSet({ seed, pixelNoise: 1 });
-      let state = seed * 7 + 1;
-      const rand = () => ((state = (state * 16807) % 2147483647) / 2147483647);
+    const z = await rmsZ((set, rand) => {
       const { width, height } = set.imageSize;
       const maps = Array.from({ length: 21 }, () => [rand() - 0.5, rand() - 0.5, rand() - 0.5, rand() - 0.5]);
-      const views = set.views.map((v) => {
+      return set.views.map((v) => {
         const u = (v.landmarks.reduce((a, p) => a + p.x, 0) / 21 - width / 2) / width;
         const w = (v.landmarks.reduce((a, p) => a + p.y, 0) / 21 - height / 2) / height;
         return { ...v, landmarks: v.landmarks.map((p, k) => ({ x: p.x + 15 * (maps[k]![0]! * u + maps[k]![1]! * w), y: p.y + 15 * (maps[k]![2]! * u + maps[k]![3]! * w) })) };
       });
-      const r = await solveIntrinsics(views, set.imageSize);
-      z.push((r.fx - set.truth.fx) / r.fxStd);
-    }
-    const rmsZ = Math.sqrt(z.reduce((a, b) => a + b * b, 0) / z.length);
+    });
     // Measured: 1.28 (clustered by views only: 1.55).
-    expect(rmsZ).toBeLessThan(1.4);
+    expect(z).toBeLessThan(1.4);
   });
 
   it('rejects a bad image size as invalid-argument', async () => {
