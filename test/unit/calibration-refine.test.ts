@@ -101,18 +101,22 @@ function tiltedPlaneViews(tex: (x: number, y: number, view: number) => number) {
   });
 }
 
-describe('refineLandmarks', () => {
-  // Tracker-like landmarks: the true projections plus a few pixels of error that differs per view.
-  const jitter = mulberry32(5);
-  const observed = poses.map((pose) => {
+/** Tracker-like landmarks: the true projections plus up to +/- `px` of error per axis that differs per view (seeded). */
+function trackedLandmarks(views: readonly typeof poses[number][], px: number, seed: number): Float64Array[] {
+  const err = mulberry32(seed);
+  return views.map((pose) => {
     const a = new Float64Array(42);
     for (let i = 0; i < 21; i++) {
       const [u, v] = project(pose, shape, i * 3);
-      a[i * 2] = u + 3 * (jitter() - 0.5) * 2;
-      a[i * 2 + 1] = v + 3 * (jitter() - 0.5) * 2;
+      a[i * 2] = u + px * (err() - 0.5) * 2;
+      a[i * 2 + 1] = v + px * (err() - 0.5) * 2;
     }
     return a;
   });
+}
+
+describe('refineLandmarks', () => {
+  const observed = trackedLandmarks(poses, 3, 5);
 
   it('follows the surface point under each reference landmark into every view to a fraction of a pixel', () => {
     const images = poses.map((p) => render(p, texture));
@@ -148,16 +152,7 @@ describe('refineLandmarks', () => {
     // Tilts 0, 38 and 64 degrees about one axis: the 64 degree view is beyond the anisotropy limit (2) from
     // the frontal reference (1 / cos 64 = 2.3), but not from the 38 degree one (cos 38 / cos 64 = 1.8).
     const fan = [0, 38, 64].map((a, k) => ({ r: mat3Mul(rodrigues([a * DEG, 4 * DEG, 0]), flip), t: [-6, 38, [360, 420, 380][k]!] as [number, number, number] }));
-    const jit = mulberry32(9);
-    const obs = fan.map((pose) => {
-      const a = new Float64Array(42);
-      for (let i = 0; i < 21; i++) {
-        const [u, v] = project(pose, shape, i * 3);
-        a[i * 2] = u + 2 * (jit() - 0.5) * 2;
-        a[i * 2 + 1] = v + 2 * (jit() - 0.5) * 2;
-      }
-      return a;
-    });
+    const obs = trackedLandmarks(fan, 2, 9);
     const r = refineLandmarks(obs, fan.map((p) => render(p, texture)));
     expect(r.reference).toBe(0);
     let matched = 0;
