@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 /**
- * Measures what light normalisation (src/calibration/light.ts) does for MediaPipe on dim frames.
+ * Measures what light normalisation (src/tracking/light.ts) does for MediaPipe on dim frames.
  *
  * Headless Chromium (playwright-core, SwiftShader) runs the real FaceLandmarker and HandLandmarker
  * (tasks-vision 1.2.3, CPU delegate, IMAGE mode) on the photos in ../shared/media/faces and
@@ -37,7 +37,7 @@ const jsonOut = opt('--json', null);
 
 const lightBundle = (
   await build({
-    entryPoints: [path.join(root, 'src/calibration/light.ts')],
+    entryPoints: [path.join(root, 'src/tracking/light.ts')],
     bundle: true,
     format: 'esm',
     write: false,

@@ -21,7 +21,7 @@ import { bilinear } from '../math/bilinear.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
 import { ID1_CARD_MM, cardPoseFromCorners, projectPoint, rectangleAspect, type CardPose } from './card-scale.js';
 import { loadOpenCV } from './opencv.js';
-import type { ImageLike } from './light.js';
+import type { ImageLike } from '../tracking/light.js';
 
 // eslint-disable-next-line @typescript-eslint/no-explicit-any
 type OpenCV = any;

@@ -5,7 +5,7 @@
 import { assert, assertBetween } from './helpers/assert.js';
 import { loadImageData } from './helpers/images.js';
 import { createFaceLandmarker } from './helpers/mediapipe.js';
-import { isDim, meanLuma, normalizeLight, normalizedLightCopy } from '/src/calibration/light.ts';
+import { isDim, meanLuma, normalizeLight, normalizedLightCopy } from '/src/tracking/light.ts';
 
 const PHOTO = '/assets/media/faces/faces_group_threequarter_glasses_pexels.jpeg';
 

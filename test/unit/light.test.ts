@@ -8,7 +8,7 @@ import {
   normalizeLight,
   normalizedLightCopy,
   type ImageLike,
-} from '../../src/calibration/light.js';
+} from '../../src/tracking/light.js';
 
 function solid(width: number, height: number, r: number, g: number, b: number, a = 255): ImageLike {
   const data = new Uint8ClampedArray(width * height * 4);

@@ -6,7 +6,7 @@
  * guard refuses every other request (tasks-vision's usage telemetry included).
  */
 import { FaceLandmarker, FilesetResolver, HandLandmarker } from '@mediapipe/tasks-vision';
-import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../../calibration/light.js';
+import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../light.js';
 import { grayHandCrop } from '../hand-crop.js';
 import { LEFT_HAND_LABEL, MIRROR_PATIENCE_FRAMES, mirrorHandLandmarks, shouldMirrorHand, unmirrorLabel } from '../hand-mirror.js';
 import { landmarkToPixel } from '../../math/camera.js';
