@@ -18,6 +18,7 @@ export default [
     input: {
       index: 'src/index.ts',
       define: 'src/define.ts',
+      plugin: 'src/plugin.ts',
       glasses: 'src/items/glasses/index.ts',
       calibration: 'src/calibration/index.ts',
     },

@@ -97,9 +97,10 @@ function init(p) {
   let avg = null;
   function smooth(f) {
     const keys = ['faceWidth', 'pupillaryDistance'];
-    if (!avg || avg.sizeId !== f.sizeId) avg = { sizeId: f.sizeId, ...Object.fromEntries(keys.map((k) => [k, f[k]])) };
-    else for (const k of keys) if (Number.isFinite(f[k])) avg[k] += 0.12 * (f[k] - avg[k]);
-    return { ...f, faceWidth: avg.faceWidth, pupillaryDistance: avg.pupillaryDistance, frameMinusFace: f.frameWidth - avg.faceWidth };
+    const m = f.measures;
+    if (!avg || avg.sizeId !== f.sizeId) avg = { sizeId: f.sizeId, ...Object.fromEntries(keys.map((k) => [k, m[k]])) };
+    else for (const k of keys) if (Number.isFinite(m[k])) avg[k] += 0.12 * (m[k] - avg[k]);
+    return { ...f, faceWidth: avg.faceWidth, pupillaryDistance: avg.pupillaryDistance, frameWidth: m.frameWidth, frameMinusFace: m.frameWidth - avg.faceWidth };
   }
   function clearFit() {
     avg = null;

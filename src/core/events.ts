@@ -1,7 +1,7 @@
 /** The viewer's events: CustomEvents that bubble and are composed, named `tryon-*`. */
 import type { TryOnErrorCode } from './errors.js';
 import type { IntrinsicsSource, ScaleSource } from './frame-state.js';
-import type { FitReport } from '../items/contract.js';
+import type { FitReport } from './fit.js';
 
 export type TrackingState = 'idle' | 'searching' | 'tracking' | 'lost';
 

@@ -1,7 +1,21 @@
 import type { GrayImage, Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
 
-/** Which trackers a plugin needs; the host starts only those. */
-export type TrackerKind = 'face' | 'hand' | 'segmentation';
+/** The trackers the host can run; it starts only those a mounted item or the calibration flow needs. */
+export type TrackerKind = 'face' | 'hand' | 'segmentation' | 'pose';
+
+/**
+ * What one item needs tracked (`ItemPlugin.needs(product)`). Several mounted items are served by one
+ * worker: the host runs the union (the largest hand count).
+ */
+export interface TrackerNeeds {
+  face?: boolean;
+  /** How many hands to track (0 to 2). */
+  hands?: number;
+  /** The person segmentation mask (selfie segmentation), in `FrameState.segmentation`. */
+  segmentation?: boolean;
+  /** MediaPipe's body pose landmarks (wrist, elbow, shoulders...), in `FrameState.body`. */
+  pose?: boolean;
+}
 
 /** Where the metric scale in force comes from, best first. */
 export type ScaleSource = 'card' | 'iris' | 'profile' | 'prior';
@@ -32,15 +46,58 @@ export interface FaceState {
   score: number;
 }
 
+/** Where a hand's metric scale comes from: MediaPipe's average hand, a card measurement, a stored profile. */
+export type HandScaleSource = 'prior' | 'card' | 'profile';
+
+export interface HandScaleInfo {
+  source: HandScaleSource;
+  /** This hand's size over MediaPipe's average hand (world landmarks are multiplied by it). */
+  factor: number;
+  /** Expected relative error of the hand's metric lengths (one sigma). */
+  expectedError: number;
+}
+
 export interface HandState {
-  /** 21 image landmarks in source-image pixels. */
-  landmarks: readonly Vec2[];
-  /** 21 world landmarks in millimetres (MediaPipe's hand-centred metric frame). */
-  worldLandmarks: readonly Vec3[];
+  /** Stable while the hand stays tracked; a hand found again after it was lost gets a new id. */
+  id: number;
+  /** The subject's own hand (MediaPipe's label on the unmirrored camera image). */
   handedness: 'Left' | 'Right';
   score: number;
+  /** 21 image landmarks in source-image pixels. */
+  landmarks: readonly Vec2[];
+  /** 21 world landmarks in millimetres (MediaPipe's hand-centred metric frame, average hand). */
+  worldLandmarks: readonly Vec3[];
+  /**
+   * Smoothed metric pose of the hand model (the world landmarks times `scale.factor`, mm) in the camera
+   * frame (OpenCV: y down, z forward), or null when it could not be solved.
+   */
+  pose: Pose | null;
+  /** The 21 joints in the camera frame (mm) under `pose`, or null with it. */
+  joints: readonly Vec3[] | null;
+  scale: Readonly<HandScaleInfo>;
   /** Grey crop of the frame around the hand; only while calibration asks for it (`TryOnSession.setHandCrops`). */
   image?: GrayImage;
+}
+
+/**
+ * The person segmentation mask of a frame: per-pixel confidence that the pixel shows the person, 0-255,
+ * row major, covering the whole source image at `width` x `height` (source pixel (u, v) is mask pixel
+ * (u, v) x width / imageWidth).
+ */
+export interface SegmentationMask {
+  readonly width: number;
+  readonly height: number;
+  readonly data: Uint8Array;
+}
+
+/** MediaPipe's 33 body pose landmarks (BlazePose topology). */
+export interface BodyState {
+  /** Image landmarks in source-image pixels. */
+  landmarks: readonly Vec2[];
+  /** Per-landmark visibility 0..1. */
+  visibility: readonly number[];
+  /** World landmarks in millimetres (MediaPipe's hip-centred metric frame). */
+  worldLandmarks: readonly Vec3[];
 }
 
 /** What an item plugin receives each frame. Read-only: plugins never mutate it. */
@@ -53,5 +110,10 @@ export interface FrameState {
   /** Source image size in pixels (the camera frame, before any crop or mirroring). */
   readonly imageSize: { readonly width: number; readonly height: number };
   readonly face: Readonly<FaceState> | null;
+  /** The tracked hands (as many as the mounted items asked for). */
   readonly hands: readonly Readonly<HandState>[];
+  /** The person mask, when an item asked for segmentation; else null. */
+  readonly segmentation: SegmentationMask | null;
+  /** The body pose, when an item asked for it; else null. */
+  readonly body: Readonly<BodyState> | null;
 }

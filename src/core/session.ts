@@ -1,3 +1,4 @@
+// TEMPORARY bridge while src/session/ lands
 /**
  * The try-on session: one frame loop that pulls frames from a source, has the worker track them, turns
  * landmarks into a metric FrameState, asks the mounted item where it is, places the head occluder and
@@ -8,7 +9,8 @@ import { TryOnError, toTryOnError } from './errors.js';
 import type { TryOnFitDetail, TrackingState } from './events.js';
 import type { FaceState, FrameState, HandState, IntrinsicsSource, ScaleInfo, TrackerKind } from './frame-state.js';
 import type { Intrinsics, Vec2 } from '../math/types.js';
-import type { FitReport, ItemInstance, ItemPlugin, ProductBase, SizeOption } from '../items/contract.js';
+import type { ItemInstance, ItemPlugin, ProductBase, SizeOption } from '../items/contract.js';
+type FitReport = Record<string, any>;
 import { loadItemPlugin } from '../items/registry.js';
 import { object, type SpecWarning } from '../items/spec-validation.js';
 import { createHeadOccluder } from '../render/occluder.js';
@@ -122,7 +124,9 @@ export class Session {
   /** Trackers the current item and the calibration flow need. */
   private wantedTrackers(): Set<TrackerKind> {
     const kinds = new Set<TrackerKind>(this.extraTrackers);
-    for (const k of this.mounted?.plugin.trackers ?? []) kinds.add(k);
+    const needs = this.mounted ? this.mounted.plugin.needs(this.mounted.product) : {};
+    if (needs.face) kinds.add('face');
+    if (needs.hands) kinds.add('hand');
     return kinds;
   }
 
@@ -172,17 +176,17 @@ export class Session {
     const product = plugin.validate(spec, (w) => warnings.push(w));
     for (const w of warnings) this.hooks.onWarning?.(w, product.id);
     const abort = new AbortController();
-    const instance = plugin.create(product, {
+    const instance = await plugin.create(product, {
       resolveAsset,
       loadGltf: (url) => this.loadGltf(url, abort.signal),
       signal: abort.signal,
-    });
+    } as never);
     const sizeId = product.defaultSize ?? product.sizes[0]!.id;
     try {
       // Loaded with the first item only: the face-surface occluder's triangles and the lighting environment.
       await Promise.all([this.occluder.loadFaceSurface(), this.stage.useEnvironment()]);
       await instance.setSize(sizeId);
-      await this.ensureTrackers(plugin.trackers);
+      await this.ensureTrackers(plugin.needs(product).face ? ['face'] : []);
     } catch (error) {
       instance.dispose();
       throw toTryOnError(error, 'asset-load-failed', `Could not load product "${product.id}"`);

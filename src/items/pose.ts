@@ -21,3 +21,8 @@ export function poseToMatrix(pose: Pose, local: Vec3 = { x: 0, y: 0, z: 0 }, out
     0, 0, 0, 1,
   );
 }
+
+/** A point of the OpenCV camera frame (mm) in the scene frame (OpenGL: y and z negated). */
+export function pointToScene(p: Vec3): Vec3 {
+  return { x: p.x, y: -p.y, z: -p.z };
+}

@@ -11,7 +11,8 @@
  * Both are in canonical-face millimetres (x to the subject's left, y up, z out of the face), scaled by the
  * face's `modelScale`.
  */
-import { BufferAttribute, BufferGeometry, DoubleSide, Group, Matrix4, Mesh, MeshBasicMaterial, SphereGeometry } from 'three';
+import { BufferAttribute, BufferGeometry, Group, Matrix4, Mesh, SphereGeometry } from 'three';
+import { createOccluderMaterial } from './occluder-material.js';
 import type { Pose } from '../math/types.js';
 import { poseToMatrix } from '../items/pose.js';
 import { canonicalFace } from '../tracking/canonical-face.js';
@@ -32,11 +33,7 @@ export const HEAD_ELLIPSOID = {
 export const FACE_OCCLUDER_INSET = 4;
 export const FACE_OCCLUDER_BACK = 4;
 
-export function createOccluderMaterial(): MeshBasicMaterial {
-  const material = new MeshBasicMaterial({ colorWrite: false, side: DoubleSide });
-  material.depthWrite = true;
-  return material;
-}
+export { createOccluderMaterial };
 
 /** The face surface occluder geometry: canonical vertices (mm) pulled in (see FACE_OCCLUDER_INSET), canonical triangles. */
 export function faceSurfaceGeometry(vertices: readonly { x: number; y: number; z: number }[], trianglesB64: string, triangleCount: number): BufferGeometry {

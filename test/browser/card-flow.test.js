@@ -58,7 +58,7 @@ describe('viewer.measureCardScale()', function () {
       assert(Math.abs(auto.irisDiameterMm / IRIS_MM - 1) < 0.1, `iris ${auto.irisDiameterMm} mm`);
       assertEqual(viewer.calibration.faceScale.source, 'card');
       const fit = await waitForEvent(viewer, 'tryon-fit', (e) => e.detail.scaleSource === 'card');
-      assert(fit.detail.pupillaryDistance > 50 && fit.detail.pupillaryDistance < 75, 'fit uses the card scale');
+      assert(fit.detail.measures.pupillaryDistance > 50 && fit.detail.measures.pupillaryDistance < 75, 'fit uses the card scale');
 
       // 2. The corner editor: drag one corner 30 px, confirm; the result says it was adjusted.
       const running = viewer.measureCardScale();

@@ -222,14 +222,14 @@ describe('fit advice (real footage and photos, real MediaPipe)', function () {
     }
     console.log('frame | version | K | face width mm | PD mm | 137 mm frame | 234-454 px | iris h px (both in 1280x720 source px) | modelScale | width / modelScale | PD / modelScale');
     for (const r of rows) {
-      console.log(`${r.frame} | ${r.version} | ${r.mode} | ${f1(r.fit.faceWidth)} ±${f1(r.fit.faceWidthUncertainty)} | ${f1(r.fit.pupillaryDistance)} | ${r.fit.fit}: ${r.fit.advice} | ${f1(r.contourPx)} | ${r.irisPx.toFixed(2)} | ${r.scale.toFixed(4)} | ${f1(r.widthPerScale)} | ${f1(r.pdPerScale)}`);
+      console.log(`${r.frame} | ${r.version} | ${r.mode} | ${f1(r.fit.measures.faceWidth)} ±${f1(r.fit.uncertainty.faceWidth)} | ${f1(r.fit.measures.pupillaryDistance)} | ${r.fit.fit}: ${r.fit.advice} | ${f1(r.contourPx)} | ${r.irisPx.toFixed(2)} | ${r.scale.toFixed(4)} | ${f1(r.widthPerScale)} | ${f1(r.pdPerScale)}`);
     }
     for (const f of frames) {
       for (const mode of ['K', 'prior']) {
         const set = rows.filter((r) => r.frame === f.name && r.mode === mode);
         if (set.length === 0) continue;
-        const w = spread(set.map((r) => r.fit.faceWidth));
-        const pd = spread(set.map((r) => r.fit.pupillaryDistance));
+        const w = spread(set.map((r) => r.fit.measures.faceWidth));
+        const pd = spread(set.map((r) => r.fit.measures.pupillaryDistance));
         console.log(`${f.name} (${mode}): face width spread ${(w * 100).toFixed(2)} %, PD spread ${(pd * 100).toFixed(2)} % across the three resolutions`);
         if (mode === 'K') {
           // The measure's inputs first: MediaPipe's landmarks in source pixels (contour, iris) agree.
@@ -280,13 +280,14 @@ describe('fit advice (real footage and photos, real MediaPipe)', function () {
       rows.push({ file, fit, tracking, yaw: fit && frame?.face ? yawOf(frame.face.pose.rotation) : NaN });
     }
     console.log('photo | face width mm | PD mm | yaw deg | 137 mm frame: verdict, recommended size, advice');
-    for (const r of rows) console.log(`${r.file} | ${f1(r.fit?.faceWidth)} ±${f1(r.fit?.faceWidthUncertainty)} | ${f1(r.fit?.pupillaryDistance)} | ${f1(r.yaw)} | ${r.fit ? `${r.fit.fit}, ${r.fit.recommendedSize}, ${r.fit.advice}` : `no face tracked (${r.tracking})`}`);
+    for (const r of rows) console.log(`${r.file} | ${f1(r.fit?.measures.faceWidth)} ±${f1(r.fit?.uncertainty?.faceWidth)} | ${f1(r.fit?.measures.pupillaryDistance)} | ${f1(r.yaw)} | ${r.fit ? `${r.fit.fit}, ${r.fit.recommendedSize}, ${r.fit.advice}` : `no face tracked (${r.tracking})`}`);
     // The group photo's faces are turned 40-50 degrees and small: the viewer may track none of them (then
     // there is no advice to judge). Every other photo must get some.
     for (const r of rows) {
       if (!r.fit && r.file.startsWith('faces_group')) continue;
       assert(r.fit, `${r.file}: a fit report`);
-      const { faceWidth, frameMinusFace, fit, advice, recommendedSize } = r.fit;
+      const { fit, advice, recommendedSize } = r.fit;
+      const { faceWidth, frameMinusFace } = r.fit.measures;
       // ANSUR II adult means 133.8 / 142.6 mm; loose because a close-up portrait under the 62-degree prior
       // reads its contour wide (see test/unit/glasses-advice.test.ts).
       assert(faceWidth > 115 && faceWidth < 170, `${r.file}: face width ${faceWidth}`);

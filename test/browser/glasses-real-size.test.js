@@ -238,7 +238,7 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
             photo: photo.file, c, irisPx: (K.fx * HVID_MM) / c.d, predicted, camera, pixels,
             errCamera: (camera / predicted.camera - 1) * 100,
             errPixels: (pixels / predicted.pixels - 1) * 100,
-            pdTrue: truth.pd, pd: fit ? fit.pupillaryDistance : NaN,
+            pdTrue: truth.pd, pd: fit ? fit.measures.pupillaryDistance : NaN,
           });
           URL.revokeObjectURL(url);
         }

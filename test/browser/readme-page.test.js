@@ -91,7 +91,7 @@ async function triesOnAPhoto(path, srcdoc = null) {
     const { detail } = await fit;
     await new Promise((r) => iframe.contentWindow.requestAnimationFrame(() => iframe.contentWindow.requestAnimationFrame(r)));
     const px = drawnOverEyes(viewer);
-    console.log(`${path}: ${px.n} glasses pixels (${(px.fraction * 100).toFixed(1)} % of the canvas), centroid ${px.off.toFixed(1)} px from the eyes (gap ${px.eyeGap.toFixed(1)} px); fit frame ${detail.frameWidth} mm, face ${detail.faceWidth.toFixed(0)} mm`);
+    console.log(`${path}: ${px.n} glasses pixels (${(px.fraction * 100).toFixed(1)} % of the canvas), centroid ${px.off.toFixed(1)} px from the eyes (gap ${px.eyeGap.toFixed(1)} px); fit frame ${detail.measures.frameWidth} mm, face ${detail.measures.faceWidth.toFixed(0)} mm`);
     assert(px.n > 500, `${path}: glasses drawn (${px.n} pixels)`);
     assert(px.off < px.eyeGap * 0.5, `${path}: glasses over the eyes (${px.off.toFixed(1)} px off, eye gap ${px.eyeGap.toFixed(1)} px)`);
     return { iframe, viewer };

@@ -17,7 +17,7 @@ describe('dist/truesize-tryon.standalone.js', function () {
       const fit = new Promise((resolve) => viewer.addEventListener('tryon-fit', (e) => resolve(e.detail), { once: true }));
       await viewer.mount({ type: 'glasses', id: 'g', sizes: [{ id: 'M', lensWidth: 52, bridgeWidth: 18, templeLength: 145, frameWidth: 135, lensHeight: 40 }] });
       const detail = await fit;
-      assert(detail.frameWidth === 135 && detail.pupillaryDistance > 45, `fit ${JSON.stringify(detail)}`);
+      assert(detail.measures.frameWidth === 135 && detail.measures.pupillaryDistance > 45, `fit ${JSON.stringify(detail)}`);
     } finally {
       viewer.remove();
     }

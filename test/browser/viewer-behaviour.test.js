@@ -52,7 +52,7 @@ describe('<tryon-viewer>', function () {
       assertEqual(viewer.getAttribute('tracking'), 'tracking');
       assert(viewer.hasAttribute('mirrored'), 'the user-facing camera is mirrored');
       const fit = await waitForEvent(viewer, 'tryon-fit');
-      assert(fit.detail.pupillaryDistance > 45 && fit.detail.pupillaryDistance < 80, `PD ${fit.detail.pupillaryDistance}`);
+      assert(fit.detail.measures.pupillaryDistance > 45 && fit.detail.measures.pupillaryDistance < 80, `PD ${fit.detail.measures.pupillaryDistance}`);
       assert(glassesGroup(viewer).visible, 'glasses are shown on the tracked face');
     } finally {
       const stream = viewer.shadowRoot.querySelector('video').srcObject;

@@ -10,15 +10,10 @@
  * ANSUR II is 138.2 mm (men 142.6, women 133.8, the mean of the two). The silhouette is mapped to the
  * breadth by that ratio (0.902).
  */
-import type { FaceState, FrameState } from '../../core/frame-state.js';
-import type { FitVerdict } from '../contract.js';
-import { backProject } from '../../math/camera.js';
-import { applyMat3, transpose3 } from '../../math/rotation.js';
-import type { Intrinsics, Vec3 } from '../../math/types.js';
-import { FACE, canonicalFace } from '../../tracking/canonical-face.js';
+import { FACE, applyMat3, backProject, canonicalFace, transpose3, type FaceState, type FitVerdict, type FrameState, type Intrinsics, type Vec3 } from '../../plugin.js';
 import type { GlassesSize } from './spec.js';
 
-export type { FitVerdict } from '../contract.js';
+export type { FitVerdict } from '../../plugin.js';
 
 /** ANSUR II (Gordon et al. 2014, NATICK/TR-15/007) bizygomatic breadth means, mm, as quoted in issue 9. */
 export const ANSUR2_BIZYGOMATIC_MM = { male: 142.6, female: 133.8 } as const;

@@ -4,10 +4,7 @@
  * (12 mm) in front of the iris plane, lens centres level with the pupils, the front tilted by the
  * pantoscopic angle (the front only); the temples run from the hinges to the ear-top points of the head.
  */
-import type { FaceState } from '../../core/frame-state.js';
-import { applyMat3, mulMat3, rodrigues, transpose3 } from '../../math/rotation.js';
-import type { Pose, Vec3 } from '../../math/types.js';
-import { FACE, canonicalFace } from '../../tracking/canonical-face.js';
+import { FACE, applyMat3, canonicalFace, mulMat3, rodrigues, transpose3, type FaceState, type Pose, type Vec3 } from '../../plugin.js';
 import type { GlassesFit, GlassesSize } from './spec.js';
 
 export interface GlassesPlacement {

@@ -11,8 +11,7 @@
 import {
   BoxGeometry, DoubleSide, ExtrudeGeometry, Group, Mesh, MeshPhysicalMaterial, MeshStandardMaterial, Path, Shape, ShapeGeometry, type Color, type Vector3,
 } from 'three';
-import type { Vec3 } from '../../math/types.js';
-import { createOccluderMaterial } from '../../render/occluder.js';
+import { createOccluderMaterial, type Vec3 } from '../../plugin.js';
 import type { GlassesFrameStyle, GlassesSize, LensShape } from './spec.js';
 
 /** Points of a lens outline of width w and height h around the origin, counter-clockwise. */

@@ -3,15 +3,14 @@
  * module lazily when a product with `"type": "glasses"` is mounted.
  */
 import { Box3, Group, Mesh, Vector3, type MeshPhysicalMaterial, type Object3D } from 'three';
-import { createOccluderMaterial } from '../../render/occluder.js';
-import type { ItemContext, ItemInstance, ItemPlugin, ItemUpdate, SizeOption } from '../contract.js';
-import { poseToMatrix } from '../pose.js';
+import {
+  TryOnError, createOccluderMaterial, poseToMatrix,
+  type FitReport, type FrameState, type ItemHost, type ItemInstance, type ItemPlugin, type ItemUpdate, type SizeOption,
+} from '../../plugin.js';
 import { aimTemple, buildFrame, type GlassesMeshes } from './frame-geometry.js';
 import { placeGlasses } from './fit.js';
 import { GlassesFitAdvisor } from './advice.js';
 import { sizeDescription, validateGlasses, type GlassesProduct, type GlassesSize } from './spec.js';
-import { TryOnError } from '../../core/errors.js';
-import type { FrameState } from '../../core/frame-state.js';
 
 export type { GlassesProduct, GlassesSize, GlassesFrameStyle, GlassesModel, GlassesFit, LensShape } from './spec.js';
 export { validateGlasses } from './spec.js';
@@ -137,6 +136,12 @@ function fitModel(scene: Group, product: GlassesProduct, size: GlassesSize): Gla
   return { group, front, right: null, left: null, modelTemples: temples, templeLength: size.templeLength, templeStraight: size.templeLength * 0.72 };
 }
 
+/**
+ * The glasses' fit measures (`tryon-fit` detail `measures`), mm: the estimated bizygomatic face width, the
+ * pupillary distance, the selected size's frame width, and frame minus face (negative: narrower than the face).
+ */
+export type GlassesMeasure = 'faceWidth' | 'pupillaryDistance' | 'frameWidth' | 'frameMinusFace';
+
 interface ModelTemple {
   side: 'right' | 'left';
   pivot: Group;
@@ -160,7 +165,7 @@ class GlassesInstance implements ItemInstance {
   private model: Group | null = null;
   private readonly advisor = new GlassesFitAdvisor();
 
-  constructor(private readonly product: GlassesProduct, private readonly context: ItemContext) {
+  constructor(private readonly product: GlassesProduct, private readonly context: ItemHost) {
     this.group.name = `tryon-glasses-${product.id}`;
     this.group.matrixAutoUpdate = false;
     this.size = product.sizes[0]!;
@@ -200,7 +205,16 @@ class GlassesInstance implements ItemInstance {
     for (const t of m.modelTemples ?? []) aimModelTemple(t, placement.ears[t.side]);
     const fit = this.advisor.report(frame, this.size, this.product.sizes);
     const update: ItemUpdate = { matrix: poseToMatrix(placement.pose) };
-    if (fit) update.fit = { ...fit };
+    if (fit) {
+      const report: FitReport<GlassesMeasure> = {
+        fit: fit.fit,
+        advice: fit.advice,
+        recommendedSize: fit.recommendedSize,
+        measures: { faceWidth: fit.faceWidth, pupillaryDistance: fit.pupillaryDistance, frameWidth: fit.frameWidth, frameMinusFace: fit.frameMinusFace },
+        uncertainty: { faceWidth: fit.faceWidthUncertainty },
+      };
+      update.fit = report;
+    }
     return update;
   }
 
@@ -212,8 +226,8 @@ class GlassesInstance implements ItemInstance {
 
 const glasses: ItemPlugin<GlassesProduct> = {
   type: 'glasses',
-  trackers: ['face'],
   validate: validateGlasses,
+  needs: () => ({ face: true }),
   sizes(product): SizeOption[] {
     return product.sizes.map((s) => ({ id: s.id, label: s.label, description: `${sizeDescription(s)} · ${s.frameWidth} mm wide` }));
   },

@@ -1,6 +1,8 @@
 /** The glasses product spec: sizes are the frame measurements printed on a temple, in millimetres. */
-import type { ProductBase } from '../contract.js';
-import { baseProduct, color, invalid, join, numberInRange, object, oneOf, positive, string, withUnknownFieldWarnings, type Json, type SpecWarning } from '../spec-validation.js';
+import { specValidation, type ProductBase, type SpecWarning } from '../../plugin.js';
+
+const { baseProduct, color, invalid, join, numberInRange, object, oneOf, positive, string, withUnknownFieldWarnings } = specValidation;
+type Json = specValidation.Json;
 
 export interface GlassesSize {
   id: string;
