@@ -6,6 +6,15 @@ import typescript from '@rollup/plugin-typescript';
 import resolve from '@rollup/plugin-node-resolve';
 import commonjs from '@rollup/plugin-commonjs';
 import terser from '@rollup/plugin-terser';
+import { existsSync, readdirSync } from 'node:fs';
+
+// Every item type is a folder under src/items/ with an index.ts: each is an entry (dist/<type>.js, the
+// package export truesize-tryon/items/<type>), so a new built-in type needs no edit here.
+const itemEntries = Object.fromEntries(
+  readdirSync('src/items', { withFileTypes: true })
+    .filter((d) => d.isDirectory() && existsSync(`src/items/${d.name}/index.ts`))
+    .map((d) => [d.name, `src/items/${d.name}/index.ts`]),
+);
 
 // Type-checking is `npm run typecheck`'s job; the build only transpiles (3x faster).
 const ts = () =>
@@ -19,7 +28,7 @@ export default [
       index: 'src/index.ts',
       define: 'src/define.ts',
       plugin: 'src/plugin.ts',
-      glasses: 'src/items/glasses/index.ts',
+      ...itemEntries,
       calibration: 'src/calibration/index.ts',
     },
     external,

@@ -3,11 +3,10 @@
  * product of that type is mounted); third-party types register a loader the same way.
  */
 import { TryOnError } from '../core/errors.js';
+import { BUILTIN_ITEM_TYPES } from './builtins.js';
 import type { ItemPlugin, ItemPluginLoader } from './contract.js';
 
-const loaders = new Map<string, ItemPluginLoader>([
-  ['glasses', () => import('./glasses/index.js').then((m) => m.default)],
-]);
+const loaders = new Map<string, ItemPluginLoader>(Object.entries(BUILTIN_ITEM_TYPES));
 const loaded = new Map<string, Promise<ItemPlugin>>();
 
 /**

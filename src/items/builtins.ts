@@ -1,0 +1,10 @@
+/**
+ * The built-in item types: one line per folder under src/items/ (each folder's index.ts is also a build
+ * entry and a package export, `truesize-tryon/items/<type>`, found by rollup.config.js from the folders).
+ * Each loads lazily: its code downloads only when a product of that type is mounted.
+ */
+import type { ItemPluginLoader } from './contract.js';
+
+export const BUILTIN_ITEM_TYPES: Readonly<Record<string, ItemPluginLoader>> = {
+  glasses: () => import('./glasses/index.js').then((m) => m.default),
+};
