@@ -4,10 +4,28 @@ import type { FaceIrisEdges } from './iris-edges.js';
 
 export type LightNormalization = 'auto' | 'on' | 'off';
 
+/** The tasks the worker can run. */
+export type TaskKind = 'face' | 'hands' | 'segmentation' | 'pose';
+
+/**
+ * The tasks a worker runs, each with its model (an absolute or page-relative URL). A kind left out (or
+ * null) is not run. `hands.numHands` is 1 or 2 (default 1).
+ */
+export interface TaskConfig {
+  face?: { modelUrl: string } | null;
+  hands?: { modelUrl: string; numHands?: number } | null;
+  /** ImageSegmenter with the selfie model (selfie_segmentation.tflite), confidence mask only. */
+  segmentation?: { modelUrl: string } | null;
+  /** PoseLandmarker (pose_landmarker_lite.task by default), one pose, no segmentation masks. */
+  pose?: { modelUrl: string } | null;
+}
+
 export interface TrackerInit {
   type: 'init';
   /** Folder with vision_wasm_internal.js / .wasm. */
   wasmBase: string;
+  /** The first tasks; `faceModelUrl` / `handModelUrl` / `numHands` add face and hands as before. */
+  tasks?: TaskConfig;
   faceModelUrl?: string;
   handModelUrl?: string;
   numHands?: number;
@@ -24,9 +42,11 @@ export interface TrackerFrame {
   /** Monotonic milliseconds; must increase for the worker's whole life (MediaPipe VIDEO mode). */
   timestamp: number;
   bitmap: ImageBitmap;
-  /** Which trackers to run on this frame. */
+  /** Which tasks run on this frame (a task the worker does not run is skipped). */
   face: boolean;
   hands: boolean;
+  segmentation?: boolean;
+  pose?: boolean;
   /** Return a grey crop of each hand (calibration's landmark refinement). */
   handCrops?: boolean;
   /** Fit each face's horizontal iris edges on the image (the iris scale's ruler); on unless false. */
@@ -61,6 +81,28 @@ export interface HandCrop {
   data: Uint8Array;
 }
 
+/**
+ * The person mask of a frame: confidence 0-255, 255 = person (the selfie model's confidence of the
+ * person class), row-major, one byte a pixel. At the frame's resolution when its long side is at most
+ * 512 px, else downsampled (bilinear) so that the long side is 512: mask pixel (i, j) is the confidence at
+ * frame pixel ((i + 0.5) * frameWidth / width - 0.5, (j + 0.5) * frameHeight / height - 0.5). A 640x480
+ * camera frame gives 512x384 (197 KB, transferred, not copied).
+ */
+export interface SegmentationMask {
+  width: number;
+  height: number;
+  data: Uint8Array;
+}
+
+export interface TrackedPose {
+  /** 33 x 3: x, y in source pixels (pixel centres at integers, like hands), z relative (x scale). */
+  landmarks: Float32Array;
+  /** 33 x 3 in metres, MediaPipe's hip-centred world frame. */
+  worldLandmarks: Float32Array;
+  /** 33 values 0..1: how likely each landmark is visible in the frame. */
+  visibility: Float32Array;
+}
+
 export interface TrackerResult {
   type: 'result';
   id: number;
@@ -69,6 +111,12 @@ export interface TrackerResult {
   height: number;
   faces: TrackedFace[];
   hands: TrackedHand[];
+  /** Poses (at most one), when `pose` ran; else empty. */
+  poses: TrackedPose[];
+  /** The person mask, when `segmentation` ran. */
+  segmentation?: SegmentationMask;
+  /** Milliseconds each task took on this frame (only the tasks that ran; landmark conversion included). */
+  taskMs: Partial<Record<TaskKind, number>>;
   /** Mean luma (0-255) of the frame before normalisation, when measured. */
   meanLuma: number | null;
   lightNormalized: boolean;
@@ -81,7 +129,7 @@ export interface TrackerReady {
 
 export interface TrackerFailure {
   type: 'error';
-  /** The frame (or `load`) id the failure belongs to, or -1 for initialisation. */
+  /** The frame (or `configure`) id the failure belongs to, or -1 for initialisation. */
   id: number;
   code: TryOnErrorCode;
   message: string;
@@ -89,21 +137,24 @@ export interface TrackerFailure {
 }
 
 /**
- * Adds landmarkers to a running worker (calibration asks for hands after the face runs). The worker reuses
- * the wasm it already holds and fetches only the models it has not loaded; answered by `loaded` with the
- * same id, or by an `error` with that id (the worker keeps running what it had).
+ * Sets the tasks of a running worker (the complete set: a kind left out is dropped and closed) without
+ * restarting it. The worker reuses the wasm it holds and the model bytes it has fetched (a task dropped and
+ * added again is not downloaded twice); a new `numHands` is applied to the running hand task with
+ * `setOptions`. Answered by `configured` with the same id, or by an `error` with that id, in which case the
+ * worker keeps running what it had (nothing is dropped, nothing half-added).
  */
-export interface TrackerLoad {
-  type: 'load';
+export interface TrackerConfigure {
+  type: 'configure';
   id: number;
-  faceModelUrl?: string;
-  handModelUrl?: string;
+  tasks: TaskConfig;
 }
 
-export interface TrackerLoaded {
-  type: 'loaded';
+export interface TrackerConfigured {
+  type: 'configured';
   id: number;
+  /** The tasks that run now. */
+  tasks: TaskKind[];
 }
 
-export type ToWorker = TrackerInit | TrackerLoad | TrackerFrame | { type: 'dispose' };
-export type FromWorker = TrackerReady | TrackerLoaded | TrackerResult | TrackerFailure;
+export type ToWorker = TrackerInit | TrackerConfigure | TrackerFrame | { type: 'dispose' };
+export type FromWorker = TrackerReady | TrackerConfigured | TrackerResult | TrackerFailure;

@@ -1,11 +1,41 @@
 /**
- * The page side of the tracking worker: starts it, sends frames one at a time (a new frame is sent only
- * when the previous result is back, so a slow device drops frames instead of queueing them) and turns
- * worker failures into TryOnErrors.
+ * The page side of the tracking worker: starts it, sets which tasks it runs (`configure`, without
+ * restarting it), sends frames one at a time (a new frame is sent only when the previous result is back,
+ * so a slow device drops frames instead of queueing them) and turns worker failures into TryOnErrors.
  */
 import { TryOnError } from '../core/errors.js';
-import type { FromWorker, LightNormalization, TrackerInit, TrackerLoad, TrackerResult } from './protocol.js';
+import type { FromWorker, LightNormalization, TaskConfig, TaskKind, TrackerConfigure, TrackerInit, TrackerResult } from './protocol.js';
 import { startWorker } from '../core/worker.js';
+
+/** The tasks of a worker (`configure`): a kind left out or null is not run. */
+export type TrackerTasks = TaskConfig;
+
+/** What a frame asks the worker to run. */
+export interface TrackRequest {
+  face: boolean;
+  hands: boolean;
+  segmentation?: boolean;
+  pose?: boolean;
+  /** A grey crop of each hand (calibration's landmark refinement). */
+  handCrops?: boolean;
+}
+
+function sameTasks(a: TaskConfig, b: TaskConfig): boolean {
+  return a.face?.modelUrl === b.face?.modelUrl
+    && a.hands?.modelUrl === b.hands?.modelUrl
+    && (a.hands?.numHands ?? 1) === (b.hands?.numHands ?? 1)
+    && a.segmentation?.modelUrl === b.segmentation?.modelUrl
+    && a.pose?.modelUrl === b.pose?.modelUrl;
+}
+
+function checkTasks(tasks: TaskConfig): void {
+  const n = tasks.hands?.numHands;
+  if (n !== undefined && n !== 1 && n !== 2) throw new RangeError(`numHands must be 1 or 2, not ${n}`);
+  for (const k of ['face', 'hands', 'segmentation', 'pose'] as const) {
+    const t = tasks[k];
+    if (t && (typeof t.modelUrl !== 'string' || !t.modelUrl)) throw new TypeError(`tasks.${k}.modelUrl must be a URL`);
+  }
+}
 
 export interface TrackerClientOptions {
   workerUrl: string;
@@ -13,6 +43,8 @@ export interface TrackerClientOptions {
   faceModelUrl?: string;
   handModelUrl?: string;
   numHands?: number;
+  /** The first tasks (besides faceModelUrl / handModelUrl): e.g. `{ segmentation: { modelUrl } }`. */
+  tasks?: TaskConfig;
   lightNormalization?: LightNormalization;
   minFaceDetectionConfidence?: number;
   minFacePresenceConfidence?: number;
@@ -23,11 +55,14 @@ export class TrackerClient {
   private worker: Worker | null = null;
   private nextId = 1;
   private pending = new Map<number, { resolve: (r: TrackerResult) => void; reject: (e: TryOnError) => void }>();
-  /** `load` requests in flight (kept apart from frames: they do not make the tracker `busy`). */
-  private loads = new Map<number, { resolve: () => void; reject: (e: TryOnError) => void }>();
-  /** Model URLs the worker runs or is loading (init and every `load`). */
-  private models: { faceModelUrl?: string; handModelUrl?: string } = {};
-  private loadPromises = new Map<string, Promise<void>>();
+  /** `configure` requests in flight (kept apart from frames: they do not make the tracker `busy`). */
+  private configures = new Map<number, { resolve: (kinds: TaskKind[]) => void; reject: (e: TryOnError) => void }>();
+  /** The tasks the worker runs, as it last confirmed. */
+  private committed: TaskConfig = {};
+  /** The tasks it runs or is being configured to run (what `has` reports). */
+  private desired: TaskConfig = {};
+  /** Configure requests run one after another; each waits for the one before. */
+  private chain: Promise<unknown> = Promise.resolve();
   private readyPromise: Promise<void> | null = null;
   private failure: TryOnError | null = null;
 
@@ -36,7 +71,11 @@ export class TrackerClient {
   /** Starts the worker and loads the models; rejects with `asset-load-failed` naming the URL. */
   start(): Promise<void> {
     if (this.readyPromise) return this.readyPromise;
+    const tasks: TaskConfig = { ...this.options.tasks };
+    if (this.options.faceModelUrl && !tasks.face) tasks.face = { modelUrl: this.options.faceModelUrl };
+    if (this.options.handModelUrl && !tasks.hands) tasks.hands = { modelUrl: this.options.handModelUrl, numHands: this.options.numHands ?? 1 };
     this.readyPromise = new Promise<void>((resolve, reject) => {
+      checkTasks(tasks);
       let worker: Worker;
       try {
         worker = startWorker(this.options.workerUrl, 'truesize-tracking');
@@ -54,6 +93,7 @@ export class TrackerClient {
       worker.onmessage = (event: MessageEvent<FromWorker>) => {
         const message = event.data;
         if (message.type === 'ready') {
+          this.committed = this.desired;
           resolve();
         } else if (message.type === 'error') {
           const opts = message.url ? { url: message.url } : {};
@@ -64,16 +104,16 @@ export class TrackerClient {
           if (message.id === -1) {
             this.fail(error);
             reject(error);
-          } else if (this.loads.has(message.id)) {
-            this.loads.get(message.id)!.reject(error);
-            this.loads.delete(message.id);
+          } else if (this.configures.has(message.id)) {
+            this.configures.get(message.id)!.reject(error);
+            this.configures.delete(message.id);
           } else {
             this.pending.get(message.id)?.reject(error);
             this.pending.delete(message.id);
           }
-        } else if (message.type === 'loaded') {
-          this.loads.get(message.id)?.resolve();
-          this.loads.delete(message.id);
+        } else if (message.type === 'configured') {
+          this.configures.get(message.id)?.resolve(message.tasks);
+          this.configures.delete(message.id);
         } else if (message.type === 'result') {
           this.pending.get(message.id)?.resolve(message);
           this.pending.delete(message.id);
@@ -88,63 +128,86 @@ export class TrackerClient {
         minHandDetectionConfidence: this.options.minHandDetectionConfidence ?? 0.5,
         numHands: this.options.numHands ?? 1,
       };
-      if (this.options.faceModelUrl) init.faceModelUrl = this.models.faceModelUrl = this.options.faceModelUrl;
-      if (this.options.handModelUrl) init.handModelUrl = this.models.handModelUrl = this.options.handModelUrl;
+      init.tasks = this.desired = tasks;
       worker.postMessage(init);
     });
     return this.readyPromise;
   }
 
-  /** Whether the worker runs (or is loading) this landmarker. */
-  has(kind: 'face' | 'hand'): boolean {
-    return !!(kind === 'face' ? this.models.faceModelUrl : this.models.handModelUrl);
+  /** Whether the worker runs (or is being configured to run) this task; 'hand' is 'hands'. */
+  has(kind: TaskKind | 'hand'): boolean {
+    return !!this.desired[kind === 'hand' ? 'hands' : kind];
+  }
+
+  /** The tasks the worker runs or is being configured to run. */
+  get tasks(): TaskConfig {
+    return { ...this.desired };
   }
 
   /**
-   * Adds landmarkers to the running worker without restarting it: the wasm it holds is reused and only
-   * models it has not loaded are fetched. Tracking of what already runs goes on meanwhile. A model that
-   * fails to load rejects with `asset-load-failed` (naming the URL) and leaves the tracker as it was.
+   * Sets the tasks the running worker runs: the complete set, a kind left out is dropped (and closed). No
+   * restart; the wasm is reused, and no model is downloaded twice (a task dropped and added again is made
+   * from the bytes the worker kept); a new `hands.numHands` (1 or 2) is set on the running hand task.
+   * Tracking of what runs goes on meanwhile. Resolves once the worker runs them (`tasks` lists them); a
+   * model that fails to load rejects with `asset-load-failed` naming its URL and leaves the tracker as it
+   * was. Requests run in order.
+   */
+  async configure(tasks: TrackerTasks): Promise<void> {
+    checkTasks(tasks);
+    const wanted: TaskConfig = {};
+    for (const k of ['face', 'hands', 'segmentation', 'pose'] as const) if (tasks[k]) (wanted as Record<string, unknown>)[k] = { ...tasks[k] };
+    await this.enqueue(() => wanted);
+  }
+
+  /**
+   * Adds face and hand landmarkers to the running worker (a thin wrapper of `configure` that never drops a
+   * task): only models it does not run are loaded. A model that fails to load rejects with
+   * `asset-load-failed` (naming the URL) and leaves the tracker as it was.
    */
   async load(urls: { faceModelUrl?: string; handModelUrl?: string }): Promise<void> {
-    if (this.failure) throw this.failure;
-    await this.start();
-    const worker = this.worker;
-    if (!worker) throw new TryOnError('tracking-failed', 'The tracker was disposed.');
-    const message: TrackerLoad = { type: 'load', id: 0 };
-    if (urls.faceModelUrl && !this.models.faceModelUrl) message.faceModelUrl = urls.faceModelUrl;
-    if (urls.handModelUrl && !this.models.handModelUrl) message.handModelUrl = urls.handModelUrl;
-    const key = `${message.faceModelUrl ?? ''}|${message.handModelUrl ?? ''}`;
-    const waiting = [...this.loadPromises.values()];
-    if (key === '|') {
-      await Promise.all(waiting);
-      return;
-    }
-    message.id = this.nextId++;
-    const promise = new Promise<void>((resolve, reject) => {
-      this.loads.set(message.id, { resolve, reject });
-      worker.postMessage(message);
+    await this.enqueue((current) => {
+      const next: TaskConfig = { ...current };
+      if (urls.faceModelUrl && !next.face) next.face = { modelUrl: urls.faceModelUrl };
+      if (urls.handModelUrl && !next.hands) next.hands = { modelUrl: urls.handModelUrl, numHands: this.options.numHands ?? 1 };
+      return next;
     });
-    if (message.faceModelUrl) this.models.faceModelUrl = message.faceModelUrl;
-    if (message.handModelUrl) this.models.handModelUrl = message.handModelUrl;
-    this.loadPromises.set(key, promise);
-    try {
-      await promise;
-    } catch (error) {
-      if (message.faceModelUrl) delete this.models.faceModelUrl;
-      if (message.handModelUrl) delete this.models.handModelUrl;
-      throw error;
-    } finally {
-      this.loadPromises.delete(key);
-    }
-    await Promise.all(waiting);
+  }
+
+  /** Runs one configure request after those before it; `next` gets the tasks that run when it is its turn. */
+  private enqueue(next: (current: TaskConfig) => TaskConfig): Promise<TaskKind[]> {
+    const run = async (): Promise<TaskKind[]> => {
+      if (this.failure) throw this.failure;
+      await this.start();
+      const worker = this.worker;
+      if (!worker) throw new TryOnError('tracking-failed', 'The tracker was disposed.');
+      const wanted = next(this.committed);
+      const kinds = (['face', 'hands', 'segmentation', 'pose'] as const).filter((k) => wanted[k]);
+      if (sameTasks(wanted, this.committed)) return kinds;
+      const message: TrackerConfigure = { type: 'configure', id: this.nextId++, tasks: wanted };
+      this.desired = wanted;
+      try {
+        const ran = await new Promise<TaskKind[]>((resolve, reject) => {
+          this.configures.set(message.id, { resolve, reject });
+          worker.postMessage(message);
+        });
+        this.committed = wanted;
+        return ran;
+      } catch (error) {
+        this.desired = this.committed;
+        throw error;
+      }
+    };
+    const result = this.chain.then(run, run);
+    this.chain = result.catch(() => {});
+    return result;
   }
 
   get busy(): boolean {
     return this.pending.size > 0;
   }
 
-  /** Tracks one frame. The bitmap is transferred (closed for the caller). */
-  async track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handCrops?: boolean }): Promise<TrackerResult> {
+  /** Tracks one frame with the tasks asked for (those the worker runs). The bitmap is transferred (closed for the caller). */
+  async track(bitmap: ImageBitmap, timestamp: number, what: TrackRequest): Promise<TrackerResult> {
     if (this.failure) throw this.failure;
     await this.start();
     const worker = this.worker;
@@ -152,7 +215,11 @@ export class TrackerClient {
     const id = this.nextId++;
     return new Promise<TrackerResult>((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
-      worker.postMessage({ type: 'frame', id, timestamp, bitmap, face: what.face, hands: what.hands, handCrops: what.handCrops ?? false }, [bitmap]);
+      worker.postMessage({
+        type: 'frame', id, timestamp, bitmap,
+        face: what.face, hands: what.hands, segmentation: what.segmentation ?? false, pose: what.pose ?? false,
+        handCrops: what.handCrops ?? false,
+      }, [bitmap]);
     });
   }
 
@@ -160,8 +227,8 @@ export class TrackerClient {
     this.failure = error;
     for (const p of this.pending.values()) p.reject(error);
     this.pending.clear();
-    for (const p of this.loads.values()) p.reject(error);
-    this.loads.clear();
+    for (const p of this.configures.values()) p.reject(error);
+    this.configures.clear();
   }
 
   dispose(): void {
