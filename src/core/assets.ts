@@ -3,7 +3,8 @@
  * `asset-base` attribute); by default models come from the official MediaPipe model host. Layout under a
  * self-hosted base (docs/self-hosting.md):
  *   <base>/mediapipe/wasm/vision_wasm_internal.{js,wasm}
- *   <base>/models/face_landmarker.task, hand_landmarker.task
+ *   <base>/models/face_landmarker.task, hand_landmarker.task, selfie_segmentation.tflite (person mask),
+ *                pose_landmarker_lite.task (body pose)
  *   <base>/opencv/index.js (calibration path only)
  */
 /** The tasks-vision wasm as MediaPipe's own guides load it, pinned to the bundled version. */
@@ -15,12 +16,19 @@ export const OFFICIAL_OPENCV_URL = 'https://cdn.jsdelivr.net/npm/@opencvjs/web@5
 export const OFFICIAL_MODEL_URLS = {
   face: 'https://storage.googleapis.com/mediapipe-models/face_landmarker/face_landmarker/float16/1/face_landmarker.task',
   hand: 'https://storage.googleapis.com/mediapipe-models/hand_landmarker/hand_landmarker/float16/1/hand_landmarker.task',
+  /** ImageSegmenter's selfie model (one class: the person); self-hosted as models/selfie_segmentation.tflite. */
+  segmentation: 'https://storage.googleapis.com/mediapipe-models/image_segmenter/selfie_segmenter/float16/1/selfie_segmenter.tflite',
+  pose: 'https://storage.googleapis.com/mediapipe-models/pose_landmarker/pose_landmarker_lite/float16/1/pose_landmarker_lite.task',
 } as const;
 
 export interface AssetUrls {
   wasmBase: string;
   faceModel: string;
   handModel: string;
+  /** The tracking worker's segmentation task (items that need the person mask). */
+  segmentationModelUrl: string;
+  /** The tracking worker's pose task (items that need the body). */
+  poseModelUrl: string;
   opencv: string;
 }
 
@@ -44,6 +52,8 @@ export function assetUrls(assetBase: string | null, pageUrl: string): AssetUrls 
       wasmBase: resolveUrl('mediapipe/wasm', base),
       faceModel: resolveUrl('models/face_landmarker.task', base),
       handModel: resolveUrl('models/hand_landmarker.task', base),
+      segmentationModelUrl: resolveUrl('models/selfie_segmentation.tflite', base),
+      poseModelUrl: resolveUrl('models/pose_landmarker_lite.task', base),
       opencv: resolveUrl('opencv/index.js', base),
     };
   }
@@ -51,6 +61,8 @@ export function assetUrls(assetBase: string | null, pageUrl: string): AssetUrls 
     wasmBase: OFFICIAL_WASM_BASE,
     faceModel: OFFICIAL_MODEL_URLS.face,
     handModel: OFFICIAL_MODEL_URLS.hand,
+    segmentationModelUrl: OFFICIAL_MODEL_URLS.segmentation,
+    poseModelUrl: OFFICIAL_MODEL_URLS.pose,
     opencv: OFFICIAL_OPENCV_URL,
   };
 }

@@ -9,6 +9,7 @@ import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { OFFICIAL_MODEL_URLS, OFFICIAL_OPENCV_URL, OFFICIAL_WASM_BASE, assetUrls } from '../../src/core/assets.js';
+import { OFFICIAL_AMMO_WASM_URL, ammoWasmUrl } from '../../src/physics/load.js';
 
 const ROOT = process.cwd();
 interface Origin { url: string; sha256?: string; checksumFromMirror?: boolean }
@@ -49,8 +50,11 @@ describe('runtime asset manifest', () => {
     const needed = [
       rel(urls.faceModel),
       rel(urls.handModel),
+      rel(urls.segmentationModelUrl),
+      rel(urls.poseModelUrl),
       rel(urls.opencv),
       'opencv/opencv_js.js', // imported by opencv/index.js
+      rel(ammoWasmUrl({ assetBase: base, pageUrl: 'https://shop.example/p/1' })), // physics items only (src/physics/load.ts)
       // tasks-vision loads the classic loader in a classic worker and the module loader in a module worker
       ...['vision_wasm_internal.js', 'vision_wasm_internal.wasm', 'vision_wasm_module_internal.js', 'vision_wasm_module_internal.wasm'].map((f) => `${rel(urls.wasmBase)}/${f}`),
     ];
@@ -60,7 +64,14 @@ describe('runtime asset manifest', () => {
   it('uses the SDK defaults (no asset base) as the origins', () => {
     expect(byTarget.get('models/face_landmarker.task')!.origin.url).toBe(OFFICIAL_MODEL_URLS.face);
     expect(byTarget.get('models/hand_landmarker.task')!.origin.url).toBe(OFFICIAL_MODEL_URLS.hand);
+    expect(byTarget.get('models/selfie_segmentation.tflite')!.origin.url).toBe(OFFICIAL_MODEL_URLS.segmentation);
+    expect(byTarget.get('models/pose_landmarker_lite.task')!.origin.url).toBe(OFFICIAL_MODEL_URLS.pose);
+    const defaults = assetUrls(null, 'https://shop.example/p/1');
+    expect(defaults.segmentationModelUrl).toBe(OFFICIAL_MODEL_URLS.segmentation);
+    expect(defaults.poseModelUrl).toBe(OFFICIAL_MODEL_URLS.pose);
     expect(byTarget.get('opencv/index.js')!.origin.url).toBe(OFFICIAL_OPENCV_URL);
+    expect(byTarget.get('ammo/ammo.wasm.wasm')!.origin.url).toBe(OFFICIAL_AMMO_WASM_URL);
+    expect(ammoWasmUrl({ pageUrl: 'https://shop.example/p/1' })).toBe(OFFICIAL_AMMO_WASM_URL);
     for (const e of manifest.runtime.filter((x) => x.target.startsWith('mediapipe/wasm/'))) {
       expect(e.origin.url).toBe(`${OFFICIAL_WASM_BASE}/${e.target.split('/').pop()}`);
     }
