@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 /**
  * Calibration benchmark: `npm run bench:calibration`.
- * Generates seeded synthetic waving-hand sets across the camera range (src/calibration/synthetic-hands.ts),
+ * Generates seeded synthetic waving-hand sets across the camera range (test/synthetic/synthetic-hands.ts),
  * runs 'bundle' (ours) and 'planar' (the seed paper, opencv.js) on the same sets and prints a table.
  * Then times 30-view 'bundle' solves in headless Chromium when /usr/bin/chromium and playwright-core exist.
  *
@@ -27,7 +27,7 @@ const METHODS = (process.env.METHODS ?? 'bundle,planar').split(',');
 const entry = {
   contents: [
     "export { solveIntrinsics } from './src/calibration/solve-intrinsics.ts';",
-    "export { syntheticCalibrationSet } from './src/calibration/synthetic-hands.ts';",
+    "export { syntheticCalibrationSet } from './test/synthetic/synthetic-hands.ts';",
   ].join('\n'),
   resolveDir: root,
   loader: 'ts',

@@ -33,10 +33,10 @@ await build({
       "export { canonicalFace, POSE_LANDMARKS, POSE_WEIGHTS, FACE } from './src/tracking/canonical-face.ts';",
       "export { solvePnp } from './src/math/pnp.ts';",
       "export { priorIntrinsics } from './src/math/camera.ts';",
-      "export { rodriguesXYZ } from './src/math/rotation.ts';",
+      "export { mulMat3, rodriguesXYZ } from './src/math/rotation.ts';",
       "export { calibrateFromCardViews } from './src/calibration/card-calibration.ts';",
       "export { EYE_ROTATION_RADIUS_MM, ID1_CARD_MM } from './src/calibration/card-scale.ts';",
-      "export { mulberry32, gaussian } from './src/calibration/linalg.ts';",
+      "export { mulberry32, gaussian } from './test/synthetic/random.ts';",
     ].join('\n'),
     resolveDir: root,
     loader: 'ts',
@@ -45,7 +45,7 @@ await build({
   bundle: true, format: 'esm', platform: 'neutral', target: 'es2022', outfile: esmFile, logLevel: 'error',
 });
 const m = await import(pathToFileURL(esmFile).href);
-const { canonicalFace, POSE_LANDMARKS, POSE_WEIGHTS, FACE, solvePnp, priorIntrinsics, rodriguesXYZ, calibrateFromCardViews, EYE_ROTATION_RADIUS_MM, ID1_CARD_MM, mulberry32, gaussian } = m;
+const { canonicalFace, POSE_LANDMARKS, POSE_WEIGHTS, FACE, solvePnp, priorIntrinsics, mulMat3, rodriguesXYZ, calibrateFromCardViews, EYE_ROTATION_RADIUS_MM, ID1_CARD_MM, mulberry32, gaussian } = m;
 
 const W = 1280, H = 720;
 const FOVS = [50, 60, 70, 80, 90];
@@ -57,7 +57,6 @@ function rng(seed) {
 }
 const apply = (R, t, p) => ({ x: R[0] * p.x + R[1] * p.y + R[2] * p.z + t.x, y: R[3] * p.x + R[4] * p.y + R[5] * p.z + t.y, z: R[6] * p.x + R[7] * p.y + R[8] * p.z + t.z });
 const project = (K, P) => ({ x: (K.fx * P.x) / P.z + K.cx, y: (K.fy * P.y) / P.z + K.cy });
-const mul = (a, b) => [0, 1, 2, 3, 4, 5, 6, 7, 8].map((k) => { const i = Math.floor(k / 3), j = k % 3; return a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j]; });
 function axisAngle(x, y, z, a) {
   const c = Math.cos(a), s = Math.sin(a), C = 1 - c;
   return [c + x * x * C, x * y * C - z * s, x * z * C + y * s, y * x * C + z * s, c + y * y * C, y * z * C - x * s, z * x * C - y * s, z * y * C + x * s, c + z * z * C];
@@ -69,7 +68,7 @@ function cardCalibrated(K, seed) {
   const views = [];
   for (let i = 0; i < 10; i++) {
     const phi = (2 * Math.PI * i) / 10 + (u() - 0.5) * 0.6;
-    const R = mul(axisAngle(-Math.sin(phi), Math.cos(phi), 0, ((20 + 20 * u()) * Math.PI) / 180), axisAngle(0, 0, 1, (u() - 0.5) * 0.4));
+    const R = mulMat3(axisAngle(-Math.sin(phi), Math.cos(phi), 0, ((20 + 20 * u()) * Math.PI) / 180), axisAngle(0, 0, 1, (u() - 0.5) * 0.4));
     const z = 200 + 150 * u();
     const t = { x: (u() - 0.5) * 0.3 * z, y: (u() - 0.5) * 0.2 * z, z };
     const w = ID1_CARD_MM.width / 2, h = ID1_CARD_MM.height / 2;

@@ -9,7 +9,8 @@
  * columns of `basis` are the displacements (mm, hand frame) of one joint rotating by its standard deviation.
  * The palm points (wrist, thumb CMC, MCPs) are singletons with no joint term.
  */
-import { cross, normalize, type V3 } from './linalg.js';
+import { crossArray, normalizeArray } from '../math/linalg.js';
+import type { V3 } from '../math/types.js';
 
 export interface ArticulationGroup {
   /** Landmark indices in the group (1 or 3). */
@@ -46,8 +47,8 @@ function point(shape: ArrayLike<number>, i: number): V3 {
 function flexAxis(shape: ArrayLike<number>, a: number, b: number, normal: V3): V3 {
   const pa = point(shape, a);
   const pb = point(shape, b);
-  const axis = cross([pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]], normal);
-  return Math.hypot(axis[0], axis[1], axis[2]) > 1e-9 ? normalize(axis) : [1, 0, 0];
+  const axis = crossArray([pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]], normal);
+  return Math.hypot(axis[0], axis[1], axis[2]) > 1e-9 ? normalizeArray(axis) : [1, 0, 0];
 }
 
 /**
@@ -68,7 +69,7 @@ export function articulationGroups(shape: ArrayLike<number>, scale = 1): Articul
         // Only points distal to the joint move: in these chains, a point is distal when its index is larger.
         if (p <= j.at) return;
         const d = point(shape, p);
-        const v = cross(j.axis, [d[0] - pj[0], d[1] - pj[1], d[2] - pj[2]]);
+        const v = crossArray(j.axis, [d[0] - pj[0], d[1] - pj[1], d[2] - pj[2]]);
         for (let k = 0; k < 3; k++) basis[(3 * r + k) * m + c] = v[k]! * j.std * scale;
       });
     });

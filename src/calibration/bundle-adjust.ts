@@ -12,7 +12,9 @@
  * whitened residual handles mislabelled landmarks.
  */
 import type { ArticulationGroup } from './articulation.js';
-import { choleskyInPlace, choleskySolveInPlace, mat3Mul, mat3Transpose, rodrigues, rotationToRodrigues, spdInverse, type Mat3, type V3 } from './linalg.js';
+import { choleskyInPlace, choleskySolveInPlace, crossArray, spdInverse } from '../math/linalg.js';
+import { mulMat3, rodriguesArray, rotationToRodrigues, transpose3, type Mat3 } from '../math/rotation.js';
+import type { V3 } from '../math/types.js';
 
 export interface BundleState {
   fx: number;
@@ -383,7 +385,7 @@ function evaluate(s: BundleState, data: BundleData, o: BundleOptions, lay: Layou
   if (data.rotationPrior && o.rotationPriorDeg && o.rotationPriorDeg > 0) {
     const pr = 1 / (o.rotationPriorDeg * (Math.PI / 180)) ** 2;
     for (let v = 0; v < s.poses.length; v++) {
-      const d = rotationToRodrigues(mat3Mul(mat3Transpose(data.rotationPrior[v]!), s.poses[v]!.r));
+      const d = rotationToRodrigues(mulMat3(transpose3(data.rotationPrior[v]!), s.poses[v]!.r));
       cost += 0.5 * pr * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if (normal) {
         for (let k = 0; k < 3; k++) {
@@ -583,7 +585,7 @@ function applyStep(s: BundleState, lay: Layout, step: Float64Array): BundleState
   for (let v = 0; v < out.poses.length; v++) {
     const o = lay.ng + v * 6;
     const p = out.poses[v]!;
-    p.r = mat3Mul(p.r, rodrigues([step[o]!, step[o + 1]!, step[o + 2]!]));
+    p.r = mulMat3(p.r, rodriguesArray([step[o]!, step[o + 1]!, step[o + 2]!]));
     p.t = [p.t[0] + step[o + 3]!, p.t[1] + step[o + 4]!, p.t[2] + step[o + 5]!];
   }
   return out;
@@ -872,13 +874,13 @@ export function twinPose(s: BundleState, pose: { r: Mat3; t: V3 }): { r: Mat3; t
   const nl = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
   const n2: V3 = [2 * nl * l[0] - n[0], 2 * nl * l[1] - n[1], 2 * nl * l[2] - n[2]];
   // Minimal rotation taking n to n2, applied in the camera frame.
-  const ax: V3 = [n[1] * n2[2] - n[2] * n2[1], n[2] * n2[0] - n[0] * n2[2], n[0] * n2[1] - n[1] * n2[0]];
+  const ax: V3 = crossArray(n, n2);
   const sa = Math.hypot(ax[0], ax[1], ax[2]);
   const ca = n[0] * n2[0] + n[1] * n2[1] + n[2] * n2[2];
   const ang = Math.atan2(sa, ca);
   if (sa < 1e-9) return { r: r.slice(), t: [t[0], t[1], t[2]] };
-  const q = rodrigues([(ax[0] / sa) * ang, (ax[1] / sa) * ang, (ax[2] / sa) * ang]);
-  const r2 = mat3Mul(q, r);
+  const q = rodriguesArray([(ax[0] / sa) * ang, (ax[1] / sa) * ang, (ax[2] / sa) * ang]);
+  const r2 = mulMat3(q, r);
   // Keep the centre: t2 = c - R2 centre_shape.
   const t2: V3 = [
     c[0] - (r2[0]! * cx + r2[1]! * cy + r2[2]! * cz),

@@ -16,9 +16,10 @@
  * The same views give the metric scale: each view's card pose, so its depth in millimetres.
  */
 import { TryOnError } from '../core/errors.js';
+import { choleskyInPlace, choleskySolveInPlace, spdInverse } from '../math/linalg.js';
+import { applyMat3Array, rodriguesArray, rotationToRodrigues, type Mat3 } from '../math/rotation.js';
 import type { Intrinsics, Vec2 } from '../math/types.js';
 import { ID1_CARD_MM } from './card-scale.js';
-import { choleskyInPlace, choleskySolveInPlace, mat3Apply, rodrigues, rotationToRodrigues, spdInverse, type Mat3 } from './linalg.js';
 import { closedFormFocal, homography, poseFromHomography } from './planar.js';
 
 export interface CardCalibrationOptions {
@@ -214,10 +215,10 @@ export function calibrateFromCardViews(views: readonly CardCalibrationView[], op
     const k1 = dist ? q[iK1]! : 0;
     for (let v = 0; v < V; v++) {
       const o = nIntr + 6 * v;
-      const R = rodrigues([q[o]!, q[o + 1]!, q[o + 2]!]);
+      const R = rodriguesArray([q[o]!, q[o + 1]!, q[o + 2]!]);
       const m = finalModels[v]!;
       for (let c = 0; c < 4; c++) {
-        const P = mat3Apply(R, [m[c]![0], m[c]![1], 0]);
+        const P = applyMat3Array(R, [m[c]![0], m[c]![1], 0]);
         const z = P[2] + q[o + 5]!;
         let x = (P[0] + q[o + 3]!) / z, y = (P[1] + q[o + 4]!) / z;
         if (k1) { const d = 1 + k1 * (x * x + y * y); x *= d; y *= d; }
@@ -332,7 +333,7 @@ export function calibrateFromCardViews(views: readonly CardCalibrationView[], op
   const out: CardViewSolution[] = [];
   for (let v = 0; v < V; v++) {
     const o = nIntr + 6 * v;
-    const R: Mat3 = rodrigues([p[o]!, p[o + 1]!, p[o + 2]!]);
+    const R: Mat3 = rodriguesArray([p[o]!, p[o + 1]!, p[o + 2]!]);
     const t = { x: p[o + 3]!, y: p[o + 4]!, z: p[o + 5]! };
     const tn = Math.hypot(t.x, t.y, t.z);
     const cosT = Math.abs(R[2]! * t.x + R[5]! * t.y + R[8]! * t.z) / tn;

@@ -18,8 +18,9 @@
  */
 import { TryOnError } from '../core/errors.js';
 import { bilinear } from '../math/bilinear.js';
+import { projectPoint } from '../math/camera.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
-import { ID1_CARD_MM, cardPoseFromCorners, projectPoint, rectangleAspect, type CardPose } from './card-scale.js';
+import { ID1_CARD_MM, cardPoseFromCorners, rectangleAspect, type CardPose } from './card-scale.js';
 import { loadOpenCV } from './opencv.js';
 import type { ImageLike } from '../tracking/light.js';
 

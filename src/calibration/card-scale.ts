@@ -14,10 +14,12 @@
  * y along the short side (towards BL), z = x cross y, pointing away from the camera for a card that faces
  * it. Camera coordinates: OpenCV (x right, y down, z forward), millimetres.
  */
-import { rodrigues } from './linalg.js';
 import { TryOnError } from '../core/errors.js';
+import { landmarkToPixel, normalizePoint, projectPoint } from '../math/camera.js';
+import { crossArray, invertMatrix, solveLinear } from '../math/linalg.js';
+import { mulMat3, nearestRotationPolar, rodriguesArray, type Mat3 } from '../math/rotation.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
-import { landmarkToPixel } from '../math/camera.js';
+import { distance3 } from '../math/vec.js';
 
 /** ISO/IEC 7810 ID-1, millimetres. */
 export const ID1_CARD_MM = { width: 85.6, height: 53.98 } as const;
@@ -90,130 +92,11 @@ export interface CardPose extends Pose {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Small dense linear algebra (row-major arrays)
+// Pose from the four corners (camera model and linear algebra: math/)
 
-function solveLinear(A: number[][], b: number[]): number[] | null {
-  const n = b.length;
-  const M = A.map((row, i) => [...row, b[i]!]);
-  for (let c = 0; c < n; c++) {
-    let p = c;
-    for (let r = c + 1; r < n; r++) if (Math.abs(M[r]![c]!) > Math.abs(M[p]![c]!)) p = r;
-    if (Math.abs(M[p]![c]!) < 1e-300) return null;
-    [M[c], M[p]] = [M[p]!, M[c]!];
-    const pivot = M[c]![c]!;
-    for (let r = 0; r < n; r++) {
-      if (r === c) continue;
-      const f = M[r]![c]! / pivot;
-      if (f === 0) continue;
-      for (let k = c; k <= n; k++) M[r]![k]! -= f * M[c]![k]!;
-    }
-  }
-  return M.map((row, i) => row[n]! / row[i]!);
-}
-
-function invert(A: number[][]): number[][] | null {
-  const n = A.length;
-  const cols: number[][] = [];
-  for (let j = 0; j < n; j++) {
-    const e = new Array<number>(n).fill(0);
-    e[j] = 1;
-    const x = solveLinear(A, e);
-    if (!x) return null;
-    cols.push(x);
-  }
-  return A.map((_, i) => cols.map((c) => c[i]!));
-}
-
-type M3 = number[]; // row-major 3x3
-
-function mul3(a: M3, b: M3): M3 {
-  const o = new Array<number>(9);
-  for (let i = 0; i < 3; i++)
-    for (let j = 0; j < 3; j++) o[3 * i + j] = a[3 * i]! * b[j]! + a[3 * i + 1]! * b[3 + j]! + a[3 * i + 2]! * b[6 + j]!;
-  return o;
-}
-
-function det3(m: M3): number {
-  return (
-    m[0]! * (m[4]! * m[8]! - m[5]! * m[7]!) -
-    m[1]! * (m[3]! * m[8]! - m[5]! * m[6]!) +
-    m[2]! * (m[3]! * m[7]! - m[4]! * m[6]!)
-  );
-}
-
-/** Inverse transpose of a 3x3 matrix. */
-function invT3(m: M3): M3 {
-  const d = det3(m);
-  return [
-    (m[4]! * m[8]! - m[5]! * m[7]!) / d,
-    -(m[3]! * m[8]! - m[5]! * m[6]!) / d,
-    (m[3]! * m[7]! - m[4]! * m[6]!) / d,
-    -(m[1]! * m[8]! - m[2]! * m[7]!) / d,
-    (m[0]! * m[8]! - m[2]! * m[6]!) / d,
-    -(m[0]! * m[7]! - m[1]! * m[6]!) / d,
-    (m[1]! * m[5]! - m[2]! * m[4]!) / d,
-    -(m[0]! * m[5]! - m[2]! * m[3]!) / d,
-    (m[0]! * m[4]! - m[1]! * m[3]!) / d,
-  ];
-}
-
-/** Nearest rotation (polar decomposition by Newton iteration X <- (X + X^-T) / 2). */
-function nearestRotation(m: M3): M3 {
-  let x = m.slice();
-  if (det3(x) < 0) x = x.map((v, i) => (i % 3 === 2 ? -v : v));
-  for (let it = 0; it < 30; it++) {
-    const y = invT3(x);
-    const nx = x.map((v, i) => 0.5 * (v + y[i]!));
-    let diff = 0;
-    for (let i = 0; i < 9; i++) diff = Math.max(diff, Math.abs(nx[i]! - x[i]!));
-    x = nx;
-    if (diff < 1e-15) break;
-  }
-  return x;
-}
-
-// ---------------------------------------------------------------------------------------------------
-// Camera model
-
-function distort(K: Intrinsics, x: number, y: number): [number, number] {
-  const k1 = K.k1 ?? 0;
-  const k2 = K.k2 ?? 0;
-  if (k1 === 0 && k2 === 0) return [x, y];
-  const r2 = x * x + y * y;
-  const f = 1 + k1 * r2 + k2 * r2 * r2;
-  return [x * f, y * f];
-}
-
-/** Pixel to undistorted normalised image coordinates (fixed-point inversion of the radial model). */
-export function normalizePoint(K: Intrinsics, p: Vec2): [number, number] {
-  const xd = (p.x - K.cx) / K.fx;
-  const yd = (p.y - K.cy) / K.fy;
-  const k1 = K.k1 ?? 0;
-  const k2 = K.k2 ?? 0;
-  if (k1 === 0 && k2 === 0) return [xd, yd];
-  let x = xd;
-  let y = yd;
-  for (let i = 0; i < 20; i++) {
-    const r2 = x * x + y * y;
-    const f = 1 + k1 * r2 + k2 * r2 * r2;
-    x = xd / f;
-    y = yd / f;
-  }
-  return [x, y];
-}
-
-/** Projects a camera-frame point (mm) to pixels with K (and its radial distortion). */
-export function projectPoint(K: Intrinsics, P: Vec3): Vec2 {
-  const [x, y] = distort(K, P.x / P.z, P.y / P.z);
-  return { x: K.fx * x + K.cx, y: K.fy * y + K.cy };
-}
-
-function transform(R: M3, t: readonly number[], X: number, Y: number): [number, number, number] {
+function transform(R: Mat3, t: readonly number[], X: number, Y: number): [number, number, number] {
   return [R[0]! * X + R[1]! * Y + t[0]!, R[3]! * X + R[4]! * Y + t[1]!, R[6]! * X + R[7]! * Y + t[2]!];
 }
-
-// ---------------------------------------------------------------------------------------------------
-// Pose from the four corners
 
 function cardModel(width: number, height: number): [number, number][] {
   const w = width / 2;
@@ -243,13 +126,13 @@ function homography4(model: [number, number][], img: [number, number][]): number
 }
 
 interface Solved {
-  R: M3;
+  R: Mat3;
   t: number[];
   rms: number;
   J: number[][];
 }
 
-function residuals(K: Intrinsics, model: [number, number][], px: Vec2[], R: M3, t: number[]): number[] {
+function residuals(K: Intrinsics, model: [number, number][], px: Vec2[], R: Mat3, t: number[]): number[] {
   const r: number[] = [];
   for (let i = 0; i < 4; i++) {
     const [X, Y, Z] = transform(R, t, model[i]![0], model[i]![1]);
@@ -259,7 +142,7 @@ function residuals(K: Intrinsics, model: [number, number][], px: Vec2[], R: M3, 
   return r;
 }
 
-function jacobian(K: Intrinsics, model: [number, number][], px: Vec2[], R: M3, t: number[]): number[][] {
+function jacobian(K: Intrinsics, model: [number, number][], px: Vec2[], R: Mat3, t: number[]): number[][] {
   // Central differences on [w (rotation vector applied on the left), t]; 8 x 6.
   const J: number[][] = Array.from({ length: 8 }, () => new Array<number>(6).fill(0));
   for (let k = 0; k < 6; k++) {
@@ -268,7 +151,7 @@ function jacobian(K: Intrinsics, model: [number, number][], px: Vec2[], R: M3, t
       if (k < 3) {
         const w = [0, 0, 0];
         w[k] = s * hstep;
-        return residuals(K, model, px, mul3(rodrigues(w), R), t);
+        return residuals(K, model, px, mulMat3(rodriguesArray(w), R), t);
       }
       const tt = t.slice();
       tt[k - 3]! += s * hstep;
@@ -293,8 +176,8 @@ function solvePose(K: Intrinsics, model: [number, number][], px: Vec2[]): Solved
   H = H.map((v) => v * s);
   const r1 = [H[0]!, H[3]!, H[6]!];
   const r2 = [H[1]!, H[4]!, H[7]!];
-  const r3 = [r1[1]! * r2[2]! - r1[2]! * r2[1]!, r1[2]! * r2[0]! - r1[0]! * r2[2]!, r1[0]! * r2[1]! - r1[1]! * r2[0]!];
-  let R = nearestRotation([r1[0]!, r2[0]!, r3[0]!, r1[1]!, r2[1]!, r3[1]!, r1[2]!, r2[2]!, r3[2]!]);
+  const r3 = crossArray(r1, r2);
+  let R = nearestRotationPolar([r1[0]!, r2[0]!, r3[0]!, r1[1]!, r2[1]!, r3[1]!, r1[2]!, r2[2]!, r3[2]!]);
   let t = [H[2]!, H[5]!, H[8]!];
 
   // Gauss-Newton (Levenberg-damped) on the 8 pixel residuals.
@@ -315,13 +198,13 @@ function solvePose(K: Intrinsics, model: [number, number][], px: Vec2[]): Solved
       const A = JtJ.map((row, a) => row.map((v, b) => (a === b ? v * (1 + lambda) + 1e-12 : v)));
       const d = solveLinear(A, Jtr.map((v) => -v));
       if (!d) break;
-      const R2 = mul3(rodrigues([d[0]!, d[1]!, d[2]!]), R);
+      const R2 = mulMat3(rodriguesArray([d[0]!, d[1]!, d[2]!]), R);
       const t2 = [t[0]! + d[3]!, t[1]! + d[4]!, t[2]! + d[5]!];
       const r2n = residuals(K, model, px, R2, t2);
       const c2 = r2n.reduce((a, v) => a + v * v, 0);
       if (c2 <= cost) {
         const step = Math.hypot(...d);
-        R = nearestRotation(R2);
+        R = nearestRotationPolar(R2);
         t = t2;
         r = r2n;
         const done = cost - c2 < 1e-18 + 1e-14 * cost || step < 1e-12;
@@ -422,7 +305,7 @@ export function cardPoseFromCorners(corners: CardCorners | Vec2[], K: Intrinsics
   const sigmaPx = options.cornerSigmaPx ?? 0.5;
   const JtJ: number[][] = Array.from({ length: 6 }, () => new Array<number>(6).fill(0));
   for (const row of s.J) for (let a = 0; a < 6; a++) for (let b = 0; b < 6; b++) JtJ[a]![b]! += row[a]! * row[b]!;
-  const cov = invert(JtJ);
+  const cov = invertMatrix(JtJ);
   let sDepth = NaN;
   let sDist = NaN;
   let sTilt = NaN;
@@ -541,7 +424,6 @@ function rayPlane(K: Intrinsics, p: Vec2, n: Vec3, d: number): Vec3 | null {
   return { x: s * x, y: s * y, z: s };
 }
 
-const dist3 = (a: Vec3, b: Vec3): number => Math.hypot(a.x - b.x, a.y - b.y, a.z - b.z);
 
 /**
  * The shopper's iris diameter and pupillary distance from the card pose and the iris landmarks of both
@@ -573,12 +455,12 @@ export function faceScaleFromCard(
     const pts = eye.map(onPlane);
     // Horizontal pair: points 1 and 3 of [centre, 4 boundary]; with only 4 points (no centre): 0 and 2.
     const [a, b] = eye.length >= 5 ? [1, 3] : [0, 2];
-    diam.push(dist3(pts[a]!, pts[b]!));
+    diam.push(distance3(pts[a]!, pts[b]!));
     diamPx.push(Math.hypot(eye[a]!.x - eye[b]!.x, eye[a]!.y - eye[b]!.y));
     if (eye.length >= 5) centers.push(pts[0]!);
     else centers.push({ x: (pts[0]!.x + pts[2]!.x) / 2, y: (pts[0]!.y + pts[2]!.y) / 2, z: (pts[0]!.z + pts[2]!.z) / 2 });
   }
-  const near = dist3(centers[0]!, centers[1]!);
+  const near = distance3(centers[0]!, centers[1]!);
   const irisDepth = (centers[0]!.z + centers[1]!.z) / 2;
   const mid = { x: (centers[0]!.x + centers[1]!.x) / 2, y: (centers[0]!.y + centers[1]!.y) / 2, z: irisDepth };
   const fixation = Math.hypot(mid.x, mid.y, mid.z);

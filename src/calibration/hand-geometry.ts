@@ -6,8 +6,9 @@
  * Landmark order (MediaPipe): 0 wrist; thumb 1 CMC, 2 MCP, 3 IP, 4 tip; index 5 MCP, 6 PIP, 7 DIP, 8 tip;
  * middle 9-12; ring 13-16; pinky 17-20.
  */
-import type { Vec3 } from '../math/types.js';
-import { symmetricEigen, type V3 } from './linalg.js';
+import { crossArray, symmetricEigen } from '../math/linalg.js';
+import type { V3, Vec3 } from '../math/types.js';
+import { distance3 } from '../math/vec.js';
 
 export const HAND_LANDMARKS = 21;
 export const WRIST = 0;
@@ -61,7 +62,7 @@ export function fitPlane(points: readonly Vec3[] | ArrayLike<number>): PlaneFit 
   const v = col(1);
   const u = col(2);
   // Make (u, v, normal) right-handed.
-  const cr = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+  const cr = crossArray(u, v);
   if (cr[0]! * normal[0] + cr[1]! * normal[1] + cr[2]! * normal[2] < 0) {
     normal[0] = -normal[0];
     normal[1] = -normal[1];
@@ -70,13 +71,9 @@ export function fitPlane(points: readonly Vec3[] | ArrayLike<number>): PlaneFit 
   return { centroid: c, normal, u, v, rms: Math.sqrt(Math.max(0, values[0]!) / Math.max(1, n)) };
 }
 
-function dist(a: Vec3, b: Vec3): number {
-  return Math.hypot(a.x - b.x, a.y - b.y, a.z - b.z);
-}
-
 /** Palm length: wrist to middle-finger MCP (about 95 mm on an adult hand). */
 export function palmLength(points: readonly Vec3[]): number {
-  return dist(points[0]!, points[9]!);
+  return distance3(points[0]!, points[9]!);
 }
 
 /** RMS distance to the best-fit plane divided by palm length (0 = flat). An open adult hand: ~0.05-0.10. */
@@ -94,8 +91,8 @@ export function openness(points: readonly Vec3[]): number {
   let sum = 0;
   for (const chain of FINGER_CHAINS) {
     let len = 0;
-    for (let k = 1; k < chain.length; k++) len += dist(points[chain[k - 1]!]!, points[chain[k]!]!);
-    sum += len > 0 ? dist(points[chain[0]!]!, points[chain[chain.length - 1]!]!) / len : 0;
+    for (let k = 1; k < chain.length; k++) len += distance3(points[chain[k - 1]!]!, points[chain[k]!]!);
+    sum += len > 0 ? distance3(points[chain[0]!]!, points[chain[chain.length - 1]!]!) / len : 0;
   }
   return sum / FINGER_CHAINS.length;
 }

@@ -14,8 +14,8 @@
  * (too little texture in both directions, a weak or clipped correlation peak). Landmarks that match in too
  * few views are reported as not refined; the caller decides what to use. Pure TypeScript, no DOM.
  */
-import { choleskyInPlace, choleskySolveInPlace } from './linalg.js';
 import { bilinear } from '../math/bilinear.js';
+import { choleskyInPlace, choleskySolveInPlace, det3, inverse3 } from '../math/linalg.js';
 import type { GrayImage } from '../math/types.js';
 
 export type { GrayImage };
@@ -73,19 +73,11 @@ function localAffine(ref: Float64Array, view: Float64Array, mx: number, my: numb
     used++;
   }
   if (used < 4) return null;
-  const inv = invert3(m);
-  if (!inv) return null;
+  if (!(Math.abs(det3(m)) > 1e-12)) return null;
+  const inv = inverse3(m);
   const sol = (b: Float64Array) => [0, 1, 2].map((p) => inv[p * 3]! * b[0]! + inv[p * 3 + 1]! * b[1]! + inv[p * 3 + 2]! * b[2]!);
   const ax = sol(bx), ay = sol(by);
   return [ax[0]!, ax[1]!, ax[2]!, ay[0]!, ay[1]!, ay[2]!];
-}
-
-function invert3(m: Float64Array): Float64Array | null {
-  const [a, b, c, d, e, f, g, h, i] = m as unknown as number[];
-  const A = e! * i! - f! * h!, B = -(d! * i! - f! * g!), C = d! * h! - e! * g!;
-  const det = a! * A + b! * B + c! * C;
-  if (!(Math.abs(det) > 1e-12)) return null;
-  return Float64Array.from([A, -(b! * i! - c! * h!), b! * f! - c! * e!, B, a! * i! - c! * g!, -(a! * f! - c! * d!), C, -(a! * h! - b! * g!), a! * e! - b! * d!], (x) => x / det);
 }
 
 /** The view whose landmarks cover the largest image area (near and frontal): its patches carry the most texture. */

@@ -3,9 +3,10 @@
  * homography / Zhang closed form used to initialise the bundle adjustment without OpenCV, and the paper's
  * method itself (OpenCV `calibrateCameraExtended` on per-view planar targets).
  */
-import type { Vec2, Vec3 } from '../math/types.js';
+import { crossArray, symmetricEigen } from '../math/linalg.js';
+import { nearestRotation, type Mat3 } from '../math/rotation.js';
+import type { V3, Vec2, Vec3 } from '../math/types.js';
 import { fitPlane } from './hand-geometry.js';
-import { cross, nearestRotation, symmetricEigen, type Mat3, type V3 } from './linalg.js';
 
 /** The points expressed in 2D coordinates of their best-fit plane (mm in, mm out), centred on the centroid. */
 export function planarTarget(points: readonly Vec3[]): { xy: Float64Array; rms: number } {
@@ -104,7 +105,7 @@ export function poseFromHomography(H: readonly number[], fx: number, fy: number,
   if (a3[2]! * lam < 0) lam = -lam;
   const r1 = a1.map((x) => x * lam);
   const r2 = a2.map((x) => x * lam);
-  const r3 = cross(r1, r2);
+  const r3 = crossArray(r1, r2);
   const m: Mat3 = [r1[0]!, r2[0]!, r3[0], r1[1]!, r2[1]!, r3[1], r1[2]!, r2[2]!, r3[2]];
   const r = nearestRotation(m);
   return { r, t: [a3[0]! * lam, a3[1]! * lam, a3[2]! * lam] };

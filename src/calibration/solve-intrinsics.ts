@@ -6,7 +6,9 @@
  * calibration through opencv.js, loaded lazily). See docs/calibration-solver.md.
  */
 import { TryOnError } from '../core/errors.js';
-import type { Vec2, Vec3 } from '../math/types.js';
+import { normalizeArray } from '../math/linalg.js';
+import { applyMat3Array, kabsch, mulMat3, rotationToRodrigues, transpose3, type Mat3 } from '../math/rotation.js';
+import type { V3, Vec2, Vec3 } from '../math/types.js';
 import { articulationGroups } from './articulation.js';
 import { refineLandmarks, type GrayImage } from './landmark-refine.js';
 import { PALM_POINTS, withPalmPoints } from './palm-points.js';
@@ -20,7 +22,6 @@ import {
   openness,
   planarity,
 } from './hand-geometry.js';
-import { kabsch, mat3Apply, mat3Mul, mat3Transpose, normalize, rotationToRodrigues, type Mat3, type V3 } from './linalg.js';
 import { loadOpenCV as defaultLoadOpenCV } from './opencv.js';
 import { calibratePlanarOpenCV, closedFormFocal, homography, planarTarget, poseFromHomography } from './planar.js';
 
@@ -368,7 +369,7 @@ function meanShape(worldMm: readonly Float64Array[]): { shape: Float64Array; rot
       const { r, t } = kabsch(w, ref, n); // world -> ref
       rotations.push(r);
       for (let i = 0; i < n; i++) {
-        const p = mat3Apply(r, w, i * 3);
+        const p = applyMat3Array(r, w, i * 3);
         for (let k = 0; k < 3; k++) acc[i * 3 + k]! += (p[k]! + t[k]!) / worldMm.length;
       }
     }
@@ -411,7 +412,7 @@ const ROTATION_PRIOR_MIN_DEG = 1.5;
 export function rotationDisagreementDeg(state: BundleState, priors: readonly Mat3[]): number {
   let s = 0;
   state.poses.forEach((p, j) => {
-    const d = rotationToRodrigues(mat3Mul(mat3Transpose(priors[j]!), p.r));
+    const d = rotationToRodrigues(mulMat3(transpose3(priors[j]!), p.r));
     s += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   });
   return Math.sqrt(s / (3 * Math.max(1, state.poses.length))) / DEG;
@@ -419,7 +420,7 @@ export function rotationDisagreementDeg(state: BundleState, priors: readonly Mat
 
 /** RMS angle (deg) of unit normals about their mean direction. */
 export function tiltSpreadDeg(normals: readonly V3[]): number {
-  const m = normalize(normals.reduce<V3>((a, n) => [a[0] + n[0], a[1] + n[1], a[2] + n[2]], [0, 0, 0]));
+  const m = normalizeArray(normals.reduce<V3>((a, n) => [a[0] + n[0], a[1] + n[1], a[2] + n[2]], [0, 0, 0]));
   let s = 0;
   for (const n of normals) {
     const c = Math.max(-1, Math.min(1, n[0] * m[0] + n[1] * m[1] + n[2] * m[2]));
@@ -695,7 +696,7 @@ function solveBundle(
       poses: hsNow.map((h, j) => {
         const p = poseFromHomography(h, f, f, c0.x, c0.y);
         // Planar pose ambiguity: when the homography's rotation disagrees with the tracker's, take the tracker's.
-        const d = rotationToRodrigues(mat3Mul(mat3Transpose(rots[viewIndex ? viewIndex[j]! : j]!), p.r));
+        const d = rotationToRodrigues(mulMat3(transpose3(rots[viewIndex ? viewIndex[j]! : j]!), p.r));
         if (base.rotationPriorDeg && Math.hypot(d[0], d[1], d[2]) > 30 * DEG) p.r = rots[viewIndex ? viewIndex[j]! : j]!.slice();
         return p;
       }),

@@ -48,6 +48,27 @@ export function projectPoint(k: Intrinsics, p: Vec3): Vec2 {
   return { x: k.fx * x + k.cx, y: k.fy * y + k.cy };
 }
 
+/**
+ * Pixel to undistorted normalised image coordinates (x / z, y / z): the inverse of `projectPoint`, radial
+ * k1, k2 inverted by fixed-point iteration.
+ */
+export function normalizePoint(k: Intrinsics, p: Vec2): [number, number] {
+  const xd = (p.x - k.cx) / k.fx;
+  const yd = (p.y - k.cy) / k.fy;
+  const k1 = k.k1 ?? 0;
+  const k2 = k.k2 ?? 0;
+  if (k1 === 0 && k2 === 0) return [xd, yd];
+  let x = xd;
+  let y = yd;
+  for (let i = 0; i < 20; i++) {
+    const r2 = x * x + y * y;
+    const f = 1 + k1 * r2 + k2 * r2 * r2;
+    x = xd / f;
+    y = yd / f;
+  }
+  return [x, y];
+}
+
 /** The camera-frame point at depth `z` (mm) seen at pixel `p` (distortion ignored). */
 export function backProject(k: Intrinsics, p: Vec2, z: number): Vec3 {
   return { x: ((p.x - k.cx) / k.fx) * z, y: ((p.y - k.cy) / k.fy) * z, z };

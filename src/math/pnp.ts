@@ -3,7 +3,7 @@
  * initialisation (or the previous frame's pose) refined with Levenberg-Marquardt on the weighted
  * reprojection error. Small and allocation-light: it runs every frame on the try-on path.
  */
-import { solveSpd } from './linear-solve.js';
+import { solveSpd } from './linalg.js';
 import { applyMat3, mulMat3, rodrigues, rotationFromRows } from './rotation.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from './types.js';
 

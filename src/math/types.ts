@@ -11,6 +11,9 @@ export interface Vec3 {
   z: number;
 }
 
+/** A point or direction as an xyz array (the calibration solvers' flat layout; `Vec3` elsewhere). */
+export type V3 = [number, number, number];
+
 /**
  * A grey (luma 0-255) image: a frame, or a crop of one, possibly downsampled. Pixel (i, j) of `data` (row
  * major) lies at (x0 + i, y0 + j) in the frame downsampled `scale` times (scale 1, 2, 4 ...: frame pixel u

@@ -4,7 +4,7 @@
 import { assert, assertEqual } from './helpers/assert.js';
 import { SolverClient } from '/src/calibration/solver-client.ts';
 import { solveIntrinsics } from '/src/calibration/solve-intrinsics.ts';
-import { syntheticCalibrationSet } from '/src/calibration/synthetic-hands.ts';
+import { syntheticCalibrationSet } from '/test/synthetic/synthetic-hands.ts';
 
 describe('calibration solver worker', function () {
   this.timeout(60000);

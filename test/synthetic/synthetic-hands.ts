@@ -14,8 +14,9 @@
  * 3-6 mm per-frame noise, and the whole set rotated per frame by 3-5 degrees about a random axis (a
  * tracker's orientation is not exact).
  */
-import type { Vec2, Vec3 } from '../math/types.js';
-import { gaussian, mat3Apply, mat3Mul, mulberry32, rodrigues, type Mat3 } from './linalg.js';
+import { applyMat3Array, mulMat3, rodriguesArray, type Mat3 } from '../../src/math/rotation.js';
+import type { Vec2, Vec3 } from '../../src/math/types.js';
+import { gaussian, mulberry32 } from './random.js';
 
 export interface SyntheticView {
   landmarks: Vec2[];
@@ -196,7 +197,7 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
     const mag = (options.tiltDeg === undefined ? u(20, 45) : options.tiltDeg * u(0.45, 1)) * DEG;
     const psi = dirPhase + 2 * Math.PI * 0.382 * v + 0.3 * g();
     const roll = rollAmp * Math.sin(ph * 0.9);
-    const r = mat3Mul(rodrigues([mag * Math.cos(psi), mag * Math.sin(psi), 0]), mat3Mul(rodrigues([0, 0, roll]), r0));
+    const r = mulMat3(rodriguesArray([mag * Math.cos(psi), mag * Math.sin(psi), 0]), mulMat3(rodriguesArray([0, 0, roll]), r0));
     const z0 = u(zMin, zMax);
     const jit = new Map<number, number>();
     const sd = (joint: number) => (joint >= 100 ? 3 : joint % 10 === 9 ? 1.5 : [2, 3, 4][joint % 10]!) * DEG * art;
@@ -210,12 +211,12 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
     let img: Vec2[] = [];
     let z = z0;
     for (let attempt = 0; attempt < 24; attempt++) {
-      const ccam = mat3Apply(r, centre);
+      const ccam = applyMat3Array(r, centre);
       const t = [((fu * width) / fx) * z - ccam[0], ((fv * height) / fx) * z - ccam[1], z - ccam[2]];
       img = [];
       let inside = true;
       for (let i = 0; i < 21; i++) {
-        const pc = mat3Apply(r, pts, i * 3);
+        const pc = applyMat3Array(r, pts, i * 3);
         const X = pc[0] + t[0]!;
         const Y = pc[1] + t[1]!;
         const Z = pc[2] + t[2]!;
@@ -237,7 +238,7 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
     const rotDeg = options.worldRotationNoiseDeg ?? 3 + 2 * randRot();
     const ax = [gaussian(randRot), gaussian(randRot), gaussian(randRot)];
     const an = Math.hypot(ax[0]!, ax[1]!, ax[2]!) || 1;
-    const rw = mat3Mul(rodrigues(ax.map((a) => (a / an) * rotDeg * DEG)), r);
+    const rw = mulMat3(rodriguesArray(ax.map((a) => (a / an) * rotDeg * DEG)), r);
     const w: number[] = [];
     for (let i = 0; i < 21; i++) {
       const q = [
@@ -245,7 +246,7 @@ export function syntheticCalibrationSet(options: SyntheticSetOptions = {}): Synt
         pts[i * 3 + 1]! * (bias ? biasScale : 1) + biasOffsets[i * 3 + 1]!,
         pts[i * 3 + 2]! * (bias ? biasScale * biasDepth : 1) + biasOffsets[i * 3 + 2]!,
       ];
-      const rc = mat3Apply(rw, q);
+      const rc = applyMat3Array(rw, q);
       w.push(rc[0] + sigmaW * g(), rc[1] + sigmaW * g(), rc[2] + sigmaW * g());
     }
     const c = [0, 0, 0];

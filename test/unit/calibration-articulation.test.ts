@@ -1,9 +1,10 @@
 import { describe, expect, it } from '@jest/globals';
 import { articulationGroups } from '../../src/calibration/articulation.js';
 import { bundleAdjust, resolvePoseAmbiguities, twinPose, type BundleOptions, type BundleState } from '../../src/calibration/bundle-adjust.js';
-import { mat3Apply, mulberry32, rodrigues } from '../../src/calibration/linalg.js';
+import { applyMat3Array, rodriguesArray } from '../../src/math/rotation.js';
+import { mulberry32 } from '../synthetic/random.js';
 import { DEFAULT_ARTICULATION_MM, solveIntrinsics } from '../../src/calibration/solve-intrinsics.js';
-import { handPoints, randomHandModel, syntheticCalibrationSet } from '../../src/calibration/synthetic-hands.js';
+import { handPoints, randomHandModel, syntheticCalibrationSet } from '../synthetic/synthetic-hands.js';
 
 const DEG = Math.PI / 180;
 
@@ -81,11 +82,11 @@ describe('planar pose ambiguity', () => {
   // (weak perspective), and a view started in the wrong one stays there under LM.
   const shape = Float64Array.from(handPoints(randomHandModel(mulberry32(9), { flat: true })));
   const f = 700;
-  const truePose = { r: rodrigues([35 * DEG, 10 * DEG, 0]).map((x, i) => x * [1, 1, 1, -1, -1, -1, -1, -1, -1][i]!), t: [20, -10, 600] as [number, number, number] };
+  const truePose = { r: rodriguesArray([35 * DEG, 10 * DEG, 0]).map((x, i) => x * [1, 1, 1, -1, -1, -1, -1, -1, -1][i]!), t: [20, -10, 600] as [number, number, number] };
   const state = (pose: { r: number[]; t: [number, number, number] }): BundleState => ({ fx: f, fy: f, cx: 320, cy: 240, shape: Float64Array.from(shape), poses: [pose] });
   const image = new Float64Array(42);
   for (let i = 0; i < 21; i++) {
-    const p = mat3Apply(truePose.r, shape, i * 3);
+    const p = applyMat3Array(truePose.r, shape, i * 3);
     const X = p[0] + truePose.t[0], Y = p[1] + truePose.t[1], Z = p[2] + truePose.t[2];
     image[i * 2] = (f * X) / Z + 320;
     image[i * 2 + 1] = (f * Y) / Z + 240;
@@ -104,7 +105,7 @@ describe('planar pose ambiguity', () => {
     expect(angle).toBeGreaterThan(40); // about twice the tilt from the line of sight
     const c = (pose: typeof truePose) => {
       const m = [0, 0, 0];
-      for (let i = 0; i < 21; i++) { const p = mat3Apply(pose.r, shape, i * 3); for (let k = 0; k < 3; k++) m[k]! += (p[k]! + pose.t[k]!) / 21; }
+      for (let i = 0; i < 21; i++) { const p = applyMat3Array(pose.r, shape, i * 3); for (let k = 0; k < 3; k++) m[k]! += (p[k]! + pose.t[k]!) / 21; }
       return m;
     };
     const a = c(truePose), b = c(tw);

@@ -1,5 +1,5 @@
 import { CalibrationCapture } from '../../src/calibration/capture.js';
-import { syntheticCalibrationSet } from '../../src/calibration/synthetic-hands.js';
+import { syntheticCalibrationSet } from '../synthetic/synthetic-hands.js';
 
 const set = syntheticCalibrationSet({ seed: 3, views: 30, width: 640, height: 480 });
 const observe = (i: number, time: number, score = 0.95) => ({ ...set.views[i]!, score, time });

@@ -1,8 +1,9 @@
 import { describe, expect, it } from '@jest/globals';
 import { fitPlane, openness, planarity } from '../../src/calibration/hand-geometry.js';
-import { kabsch, mat3Mul, mat3Transpose, nearestRotation, rodrigues, rotationToRodrigues, spdInverse, symmetricEigen } from '../../src/calibration/linalg.js';
+import { spdInverse, symmetricEigen } from '../../src/math/linalg.js';
+import { kabsch, mulMat3, nearestRotation, rodriguesArray, rotationToRodrigues, transpose3 } from '../../src/math/rotation.js';
 import { closedFormFocal, homography, poseFromHomography } from '../../src/calibration/planar.js';
-import { syntheticCalibrationSet, syntheticHand } from '../../src/calibration/synthetic-hands.js';
+import { syntheticCalibrationSet, syntheticHand } from '../synthetic/synthetic-hands.js';
 
 describe('hand geometry', () => {
   it('planarity: flat hand ~0, curled open hand small but clearly non-zero', () => {
@@ -22,7 +23,7 @@ describe('hand geometry', () => {
   });
 
   it('fitPlane finds the normal of a tilted plane', () => {
-    const r = rodrigues([0.3, -0.2, 0.1]);
+    const r = rodriguesArray([0.3, -0.2, 0.1]);
     const pts = syntheticHand(3, { flat: true }).map((p) => {
       const q = [r[0]! * p.x + r[1]! * p.y + r[2]! * p.z, r[3]! * p.x + r[4]! * p.y + r[5]! * p.z, r[6]! * p.x + r[7]! * p.y + r[8]! * p.z];
       return { x: q[0]!, y: q[1]!, z: q[2]! };
@@ -69,7 +70,7 @@ describe('linalg', () => {
 
   it('Rodrigues round trip, nearest rotation and Kabsch', () => {
     const w = [0.4, -1.1, 0.7];
-    const r = rodrigues(w);
+    const r = rodriguesArray(w);
     const back = rotationToRodrigues(r);
     back.forEach((x, i) => expect(x).toBeCloseTo(w[i]!, 9));
     const n = nearestRotation(r.map((x) => x * 2.5));
@@ -81,7 +82,7 @@ describe('linalg', () => {
       q.push(r[0]! * x + r[1]! * y + r[2]! * z + 5, r[3]! * x + r[4]! * y + r[5]! * z - 2, r[6]! * x + r[7]! * y + r[8]! * z + 9);
     }
     const k = kabsch(p, q, 21);
-    const d = rotationToRodrigues(mat3Mul(mat3Transpose(k.r), r));
+    const d = rotationToRodrigues(mulMat3(transpose3(k.r), r));
     expect(Math.hypot(...d)).toBeLessThan(1e-8);
     expect(k.t[0]).toBeCloseTo(5, 6);
   });
@@ -91,7 +92,7 @@ describe('linalg', () => {
     const xy = syntheticHand(5, { flat: true }).flatMap((p) => [p.x, p.y]);
     const hs: number[][] = [];
     for (const w of [[0.5, 0.1, 0.1], [-0.4, 0.3, 0], [0.1, -0.5, 0.3], [0.3, 0.4, -0.2]]) {
-      const r = mat3Mul(rodrigues(w), [1, 0, 0, 0, -1, 0, 0, 0, -1]);
+      const r = mulMat3(rodriguesArray(w), [1, 0, 0, 0, -1, 0, 0, 0, -1]);
       const t = [10, -20, 450];
       const img: number[] = [];
       for (let i = 0; i < 21; i++) {
@@ -103,7 +104,7 @@ describe('linalg', () => {
       const h = homography(xy, img, 21)!;
       hs.push(h);
       const pose = poseFromHomography(h, f, f, cx, cy);
-      expect(Math.hypot(...rotationToRodrigues(mat3Mul(mat3Transpose(pose.r), r)))).toBeLessThan(1e-6);
+      expect(Math.hypot(...rotationToRodrigues(mulMat3(transpose3(pose.r), r)))).toBeLessThan(1e-6);
       expect(pose.t[2]).toBeCloseTo(450, 4);
     }
     expect(closedFormFocal(hs, cx, cy)).toBeCloseTo(f, 3);

@@ -1,8 +1,9 @@
 import { describe, expect, it } from '@jest/globals';
 import { refineLandmarks, type GrayImage } from '../../src/calibration/landmark-refine.js';
 import { solveIntrinsics } from '../../src/calibration/solve-intrinsics.js';
-import { mat3Apply, mat3Transpose, mulberry32, rodrigues, type Mat3 } from '../../src/calibration/linalg.js';
-import { handPoints, randomHandModel } from '../../src/calibration/synthetic-hands.js';
+import { applyMat3Array, mulMat3, rodriguesArray, transpose3, type Mat3 } from '../../src/math/rotation.js';
+import { mulberry32 } from '../synthetic/random.js';
+import { handPoints, randomHandModel } from '../synthetic/synthetic-hands.js';
 
 // A flat hand (z = 0 in the hand frame) with a printed texture, seen by a 320x240 camera from several tilts.
 const W = 320, H = 240, F = 300, CX = 160, CY = 120;
@@ -39,22 +40,16 @@ const poses = [
   [0, 30, 5],
   [15, -25, -5],
   [-30, -10, 10],
-].map(([ax, ay, az], k) => ({ r: mat3Mul(rodrigues([ax! * DEG, ay! * DEG, az! * DEG]), flip), t: [k * 4 - 10, 40, 420 + 15 * k] as [number, number, number] }));
-
-function mat3Mul(a: Mat3, b: Mat3): Mat3 {
-  const r = new Array<number>(9).fill(0);
-  for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) for (let k = 0; k < 3; k++) r[i * 3 + j]! += a[i * 3 + k]! * b[k * 3 + j]!;
-  return r;
-}
+].map(([ax, ay, az], k) => ({ r: mulMat3(rodriguesArray([ax! * DEG, ay! * DEG, az! * DEG]), flip), t: [k * 4 - 10, 40, 420 + 15 * k] as [number, number, number] }));
 
 /** Renders the textured plane (ray-plane intersection per pixel; background: flat grey). */
 function render(pose: { r: Mat3; t: [number, number, number] }, tex: (x: number, y: number) => number): GrayImage {
   const data = new Uint8Array(W * H);
-  const rt = mat3Transpose(pose.r);
-  const o = mat3Apply(rt, [-pose.t[0], -pose.t[1], -pose.t[2]]); // camera centre in the hand frame
+  const rt = transpose3(pose.r);
+  const o = applyMat3Array(rt, [-pose.t[0], -pose.t[1], -pose.t[2]]); // camera centre in the hand frame
   for (let y = 0; y < H; y++)
     for (let x = 0; x < W; x++) {
-      const d = mat3Apply(rt, [(x - CX) / F, (y - CY) / F, 1]);
+      const d = applyMat3Array(rt, [(x - CX) / F, (y - CY) / F, 1]);
       const s = -o[2] / d[2];
       data[y * W + x] = s > 0 ? Math.round(tex(o[0] + s * d[0], o[1] + s * d[1])) : 90;
     }
@@ -62,15 +57,15 @@ function render(pose: { r: Mat3; t: [number, number, number] }, tex: (x: number,
 }
 
 const project = (pose: { r: Mat3; t: [number, number, number] }, p: ArrayLike<number>, o = 0) => {
-  const c = mat3Apply(pose.r, p, o);
+  const c = applyMat3Array(pose.r, p, o);
   return [(F * (c[0] + pose.t[0])) / (c[2] + pose.t[2]) + CX, (F * (c[1] + pose.t[1])) / (c[2] + pose.t[2]) + CY] as const;
 };
 
 /** The hand-plane point under an image position of a view. */
 function backProject(pose: { r: Mat3; t: [number, number, number] }, u: number, v: number): [number, number, number] {
-  const rt = mat3Transpose(pose.r);
-  const o = mat3Apply(rt, [-pose.t[0], -pose.t[1], -pose.t[2]]);
-  const d = mat3Apply(rt, [(u - CX) / F, (v - CY) / F, 1]);
+  const rt = transpose3(pose.r);
+  const o = applyMat3Array(rt, [-pose.t[0], -pose.t[1], -pose.t[2]]);
+  const d = applyMat3Array(rt, [(u - CX) / F, (v - CY) / F, 1]);
   const s = -o[2] / d[2];
   return [o[0] + s * d[0], o[1] + s * d[1], 0];
 }
@@ -85,7 +80,7 @@ function tiltedPlaneViews(tex: (x: number, y: number, view: number) => number) {
   return Array.from({ length: 14 }, (_, k) => {
     const dir = (k * 2.4) % (2 * Math.PI);
     const tilt = (22 + 16 * ((k * 0.618) % 1)) * DEG;
-    const pose = { r: mat3Mul(rodrigues([tilt * Math.cos(dir), tilt * Math.sin(dir), 0.2 * Math.sin(k)]), flip), t: [-8 + 2 * (k % 5), 38, 360 + 8 * (k % 4)] as [number, number, number] };
+    const pose = { r: mulMat3(rodriguesArray([tilt * Math.cos(dir), tilt * Math.sin(dir), 0.2 * Math.sin(k)]), flip), t: [-8 + 2 * (k % 5), 38, 360 + 8 * (k % 4)] as [number, number, number] };
     const px = Array.from({ length: 21 }, (_, i) => project(pose, shape, i * 3));
     const cx = px.reduce((a, p) => a + p[0], 0) / 21, cy = px.reduce((a, p) => a + p[1], 0) / 21;
     const nx = -Math.sin(dir), ny = Math.cos(dir);
@@ -94,7 +89,7 @@ function tiltedPlaneViews(tex: (x: number, y: number, view: number) => number) {
       return { x: u - 0.04 * d * nx + 1.5 * (jit() - 0.5) * 2, y: v - 0.04 * d * ny + 1.5 * (jit() - 0.5) * 2 };
     });
     const worldLandmarks = Array.from({ length: 21 }, (_, i) => {
-      const c = mat3Apply(pose.r, shape, i * 3);
+      const c = applyMat3Array(pose.r, shape, i * 3);
       return { x: c[0] / 1000, y: c[1] / 1000, z: c[2] / 1000 };
     });
     return { landmarks, worldLandmarks, image: render(pose, (x, y) => tex(x, y, k)) };
@@ -151,7 +146,7 @@ describe('refineLandmarks', () => {
   it('reaches views too oblique to the reference through views in between', () => {
     // Tilts 0, 38 and 64 degrees about one axis: the 64 degree view is beyond the anisotropy limit (2) from
     // the frontal reference (1 / cos 64 = 2.3), but not from the 38 degree one (cos 38 / cos 64 = 1.8).
-    const fan = [0, 38, 64].map((a, k) => ({ r: mat3Mul(rodrigues([a * DEG, 4 * DEG, 0]), flip), t: [-6, 38, [360, 420, 380][k]!] as [number, number, number] }));
+    const fan = [0, 38, 64].map((a, k) => ({ r: mulMat3(rodriguesArray([a * DEG, 4 * DEG, 0]), flip), t: [-6, 38, [360, 420, 380][k]!] as [number, number, number] }));
     const obs = trackedLandmarks(fan, 2, 9);
     const r = refineLandmarks(obs, fan.map((p) => render(p, texture)));
     expect(r.reference).toBe(0);

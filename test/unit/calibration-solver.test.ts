@@ -2,7 +2,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from '@jest/globals';
 import { TryOnError } from '../../src/core/errors.js';
 import { applyFocalPrior, FOCAL_PRIOR, focalPrior, LANDMARK_SHARED_BIAS, solveIntrinsics, type HandView, type IntrinsicsSolution } from '../../src/calibration/solve-intrinsics.js';
-import { syntheticCalibrationSet } from '../../src/calibration/synthetic-hands.js';
+import { syntheticCalibrationSet } from '../synthetic/synthetic-hands.js';
 
 async function rejection(p: Promise<unknown>): Promise<TryOnError> {
   try {
@@ -200,7 +200,7 @@ describe('solveIntrinsics (planar, opencv.js in Node)', () => {
 
 describe('syntheticCalibrationSet (world landmarks)', () => {
   it('gives each frame a 3-5 degree orientation error and leaves the other draws unchanged', async () => {
-    const { kabsch, rotationToRodrigues } = await import('../../src/calibration/linalg.js');
+    const { kabsch, rotationToRodrigues } = await import('../../src/math/rotation.js');
     const a = syntheticCalibrationSet({ seed: 9 });
     const b = syntheticCalibrationSet({ seed: 9, worldRotationNoiseDeg: 0 });
     expect(a.views[3]!.landmarks).toEqual(b.views[3]!.landmarks);

@@ -4,7 +4,8 @@
 import { describe, expect, it } from '@jest/globals';
 import { calibrateFromCardViews, cardTilt, type CardCalibrationView } from '../../src/calibration/card-calibration.js';
 import { TryOnError } from '../../src/core/errors.js';
-import { gaussian, mulberry32 } from '../../src/calibration/linalg.js';
+import { mulMat3 } from '../../src/math/rotation.js';
+import { gaussian, mulberry32 } from '../synthetic/random.js';
 
 const CARD_W = 85.6;
 const CARD_H = 53.98;
@@ -24,11 +25,6 @@ function axisAngle(x: number, y: number, z: number, angle: number): number[] {
     z * x * C - y * s, z * y * C + x * s, c + z * z * C,
   ];
 }
-const mul = (a: number[], b: number[]) =>
-  [0, 1, 2, 3, 4, 5, 6, 7, 8].map((k) => {
-    const i = Math.floor(k / 3), j = k % 3;
-    return a[3 * i]! * b[j]! + a[3 * i + 1]! * b[3 + j]! + a[3 * i + 2]! * b[6 + j]!;
-  });
 
 interface Scene {
   K: { fx: number; fy: number; cx: number; cy: number };
@@ -54,7 +50,7 @@ function scene(seed: number, fovDeg: number, count: number, noisePx: number, o: 
     const phi = (2 * Math.PI * i) / count + (u() - 0.5) * 0.6;
     const tilt = ((tMin + (tMax - tMin) * u()) * Math.PI) / 180;
     const roll = o.roll ?? ((u() - 0.5) * 24 * Math.PI) / 180;
-    const R = mul(axisAngle(-Math.sin(phi), Math.cos(phi), 0, tilt), axisAngle(0, 0, 1, roll));
+    const R = mulMat3(axisAngle(-Math.sin(phi), Math.cos(phi), 0, tilt), axisAngle(0, 0, 1, roll));
     const z = 200 + 150 * u();
     const sp = o.spread ?? 1;
     const t = [(u() - 0.5) * 0.3 * sp * z, (u() - 0.5) * 0.2 * sp * z, z];

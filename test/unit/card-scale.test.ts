@@ -6,9 +6,10 @@ import {
   cardPoseFromCorners,
   faceScaleFromCard,
   irisFromFaceLandmarks,
-  projectPoint,
 } from '../../src/calibration/card-scale.js';
 import { TryOnError } from '../../src/core/errors.js';
+import { projectPoint } from '../../src/math/camera.js';
+import { mulMat3 } from '../../src/math/rotation.js';
 import type { Intrinsics, Vec2, Vec3 } from '../../src/math/types.js';
 
 const K: Intrinsics = { fx: 600, fy: 600, cx: 320, cy: 240, width: 640, height: 480 };
@@ -19,13 +20,7 @@ function rotXYZ(ax: number, ay: number, az: number): M3 {
   const Rx = [1, 0, 0, 0, Math.cos(a), -Math.sin(a), 0, Math.sin(a), Math.cos(a)];
   const Ry = [Math.cos(b), 0, Math.sin(b), 0, 1, 0, -Math.sin(b), 0, Math.cos(b)];
   const Rz = [Math.cos(c), -Math.sin(c), 0, Math.sin(c), Math.cos(c), 0, 0, 0, 1];
-  const mul = (p: M3, q: M3): M3 =>
-    [0, 1, 2, 3, 4, 5, 6, 7, 8].map((k) => {
-      const i = Math.floor(k / 3);
-      const j = k % 3;
-      return p[3 * i]! * q[j]! + p[3 * i + 1]! * q[3 + j]! + p[3 * i + 2]! * q[6 + j]!;
-    });
-  return mul(Rz, mul(Ry, Rx));
+  return mulMat3(Rz, mulMat3(Ry, Rx));
 }
 const apply = (R: M3, t: Vec3, X: number, Y: number, Z = 0): Vec3 => ({
   x: R[0]! * X + R[1]! * Y + R[2]! * Z + t.x,

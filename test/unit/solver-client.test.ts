@@ -1,7 +1,7 @@
 import { describe, expect, it } from '@jest/globals';
 import { SolverClient } from '../../src/calibration/solver-client.js';
 import { solveIntrinsics } from '../../src/calibration/solve-intrinsics.js';
-import { syntheticCalibrationSet } from '../../src/calibration/synthetic-hands.js';
+import { syntheticCalibrationSet } from '../synthetic/synthetic-hands.js';
 
 describe('SolverClient (no Worker in Node: solves on the calling thread)', () => {
   const set = syntheticCalibrationSet({ seed: 12 });
