@@ -14,13 +14,10 @@
 import type { ArticulationGroup } from './articulation.js';
 import { choleskyInPlace, choleskySolveInPlace, crossArray, spdInverse } from '../math/linalg.js';
 import { mulMat3, rodriguesArray, rotationToRodrigues, transpose3, type Mat3 } from '../math/rotation.js';
-import type { V3 } from '../math/types.js';
+import type { CameraMatrix, V3 } from '../math/types.js';
 
-export interface BundleState {
-  fx: number;
-  fy: number;
-  cx: number;
-  cy: number;
+/** The solver's state: the camera matrix's four numbers (pixels), the shared shape and every view's pose. */
+export interface BundleState extends CameraMatrix {
   /** Shape, 63 numbers (21 xyz), mm, in the hand frame. */
   shape: Float64Array;
   poses: { r: Mat3; t: V3 }[];

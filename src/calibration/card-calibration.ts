@@ -62,14 +62,9 @@ export interface CardViewSolution {
   rmsPx: number;
 }
 
-export interface CardCalibrationResult {
-  fx: number;
-  fy: number;
-  cx: number;
-  cy: number;
+/** The card-calibrated camera: `Intrinsics` with k1 always given (0 unless estimated; no k2), plus the solve's diagnostics. */
+export interface CardCalibrationResult extends Omit<Intrinsics, 'k2'> {
   k1: number;
-  width: number;
-  height: number;
   /** One standard deviation of fx, pixels. */
   fxStd: number;
   fyStd: number;

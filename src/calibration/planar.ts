@@ -5,7 +5,7 @@
  */
 import { crossArray, symmetricEigen } from '../math/linalg.js';
 import { nearestRotation, type Mat3 } from '../math/rotation.js';
-import type { V3, Vec2, Vec3 } from '../math/types.js';
+import type { CameraMatrix, V3, Vec2, Vec3 } from '../math/types.js';
 import { fitPlane } from './hand-geometry.js';
 
 /** The points expressed in 2D coordinates of their best-fit plane (mm in, mm out), centred on the centroid. */
@@ -118,11 +118,7 @@ export function poseFromHomography(H: readonly number[], fx: number, fy: number,
 // eslint-disable-next-line @typescript-eslint/no-explicit-any
 export type OpenCV = any;
 
-export interface PlanarCalibrationResult {
-  fx: number;
-  fy: number;
-  cx: number;
-  cy: number;
+export interface PlanarCalibrationResult extends CameraMatrix {
   distortion: number[];
   rms: number;
   fxStd: number;

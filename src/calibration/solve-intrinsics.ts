@@ -8,7 +8,7 @@
 import { TryOnError } from '../core/errors.js';
 import { normalizeArray } from '../math/linalg.js';
 import { applyMat3Array, kabsch, mulMat3, rotationToRodrigues, transpose3, type Mat3 } from '../math/rotation.js';
-import type { V3, Vec2, Vec3 } from '../math/types.js';
+import type { CameraMatrix, V3, Vec2, Vec3 } from '../math/types.js';
 import { articulationGroups } from './articulation.js';
 import { refineLandmarks, type GrayImage } from './landmark-refine.js';
 import { PALM_POINTS, withPalmPoints } from './palm-points.js';
@@ -64,11 +64,8 @@ export interface RejectedView {
   reason: ViewRejectionReason;
 }
 
-export interface IntrinsicsSolution {
-  fx: number;
-  fy: number;
-  cx: number;
-  cy: number;
+/** A solve's camera matrix (fx, fy, cx, cy in pixels, see `Intrinsics`) with its distortion and diagnostics. */
+export interface IntrinsicsSolution extends CameraMatrix {
   /** OpenCV order [k1, k2, p1, p2, k3]; zeros for 'bundle' (a pinhole model). */
   distortion: number[];
   /** RMS reprojection error, px (for 'bundle': of the shared rigid shape, articulation included in the error). */

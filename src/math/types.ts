@@ -48,6 +48,12 @@ export interface Intrinsics {
   k2?: number;
 }
 
+/**
+ * The four numbers of the camera matrix K (focal lengths and principal point, pixels) without the image
+ * size and distortion: what solvers estimate and results report beside their own fields.
+ */
+export type CameraMatrix = Pick<Intrinsics, 'fx' | 'fy' | 'cx' | 'cy'>;
+
 /** A rigid transform from object to camera coordinates (OpenCV camera frame, millimetres). */
 export interface Pose {
   /** Row-major 3x3 rotation matrix. */

@@ -2,6 +2,7 @@
  * Public types of the on-device calibration profile store. See docs/storage.md for the stored layout.
  * Nothing here is ever sent off the device.
  */
+import type { Intrinsics } from '../math/types.js';
 
 /** Which storage a store uses. `'auto'` (an option only) tries IndexedDB, then localStorage, then memory. */
 export type StorageBackendName = 'indexeddb' | 'localstorage' | 'memory';
@@ -13,22 +14,13 @@ export type StorageBackendOption = 'auto' | StorageBackendName;
 export type FaceScaleSource = 'card' | 'iris' | 'prior';
 
 /**
- * A camera calibration result as stored. Pixels of an image of `width` x `height` (OpenCV convention:
- * x right, y down, principal point measured from the top-left corner).
+ * A camera calibration result as stored: the camera's {@link Intrinsics} (pixels of an image of `width` x
+ * `height`, OpenCV convention: x right, y down, principal point measured from the top-left corner) as the
+ * store validates them (fx, fy finite and > 0; cx in 0..width, cy in 0..height; width and height the
+ * positive integer image size the calibration applies to), with OpenCV's whole `distortion` vector in place
+ * of k1, k2, and the solve's diagnostics.
  */
-export interface StoredIntrinsics {
-  /** Focal length in pixels along x; finite and > 0. */
-  fx: number;
-  /** Focal length in pixels along y; finite and > 0. */
-  fy: number;
-  /** Principal point x in pixels, 0..width. */
-  cx: number;
-  /** Principal point y in pixels, 0..height. */
-  cy: number;
-  /** Image width in pixels the calibration applies to (positive integer). */
-  width: number;
-  /** Image height in pixels the calibration applies to (positive integer). */
-  height: number;
+export interface StoredIntrinsics extends Omit<Intrinsics, 'k1' | 'k2'> {
   /** OpenCV distortion coefficients in OpenCV's order (k1, k2, p1, p2, k3, ...); 0 to 14 finite numbers. */
   distortion: number[];
   /** Root-mean-square reprojection error of the solve, in pixels (>= 0). */

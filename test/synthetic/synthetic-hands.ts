@@ -15,7 +15,7 @@
  * tracker's orientation is not exact).
  */
 import { applyMat3Array, mulMat3, rodriguesArray, type Mat3 } from '../../src/math/rotation.js';
-import type { Vec2, Vec3 } from '../../src/math/types.js';
+import type { CameraMatrix, Vec2, Vec3 } from '../../src/math/types.js';
 import { gaussian, mulberry32 } from './random.js';
 
 export interface SyntheticView {
@@ -56,7 +56,7 @@ export interface SyntheticSetOptions {
 export interface SyntheticSet {
   views: SyntheticView[];
   imageSize: { width: number; height: number };
-  truth: { fx: number; fy: number; cx: number; cy: number; fovDeg: number };
+  truth: CameraMatrix & { fovDeg: number };
   /** The user's mean hand shape in mm (hand frame), for reference. */
   shapeMm: Vec3[];
 }

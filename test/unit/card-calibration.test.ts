@@ -5,6 +5,7 @@ import { describe, expect, it } from '@jest/globals';
 import { calibrateFromCardViews, cardTilt, type CardCalibrationView } from '../../src/calibration/card-calibration.js';
 import { TryOnError } from '../../src/core/errors.js';
 import { mulMat3 } from '../../src/math/rotation.js';
+import type { CameraMatrix } from '../../src/math/types.js';
 import { gaussian, mulberry32 } from '../synthetic/random.js';
 
 const CARD_W = 85.6;
@@ -27,7 +28,7 @@ function axisAngle(x: number, y: number, z: number, angle: number): number[] {
 }
 
 interface Scene {
-  K: { fx: number; fy: number; cx: number; cy: number };
+  K: CameraMatrix;
   W: number;
   H: number;
   views: CardCalibrationView[];
