@@ -2,12 +2,15 @@
  * The depth-only hand (src/render/hand-occluder.ts): where its parts sit, what of the image it covers
  * (rays from the camera through the landmarks, in three.js), and the push in front of the face.
  */
+import { readFileSync } from 'node:fs';
 import { Matrix4, Ray, Raycaster, Vector3 } from 'three';
 import type { HandState } from '../../src/core/frame-state.js';
 import type { Intrinsics, Vec2, Vec3 } from '../../src/math/types.js';
 import { HAND_JOINT_RADII_MM, HandOccluder, TIP_PULL_BACK, boneRadius, pushInFront } from '../../src/render/hand-occluder.js';
 import { HAND_BONES, HAND_PALM, HAND_TIPS } from '../../src/tracking/hand/landmarks.js';
-import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project } from '../fixtures/hand-synthetic.js';
+import { HandTracker } from '../../src/tracking/hand/hand-tracks.js';
+import { priorIntrinsics } from '../../src/math/camera.js';
+import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, toMm, toPixels } from '../fixtures/hand-synthetic.js';
 
 function handState(t: Vec3, factor = 1, w: [number, number, number] = [0.2, 0.3, 0.1], id = 1): HandState {
   const joints = placeHand(OPEN_HAND_MM, axisAngleMatrix(...w), t, factor);
@@ -138,6 +141,29 @@ describe('HandOccluder covers the hand seen through K', () => {
     const z = -first.point.z;
     expect(z).toBeLessThan(hand.joints![10]!.z);
     expect(z).toBeGreaterThan(hand.joints![10]!.z - 12);
+  });
+});
+
+describe('HandOccluder on MediaPipe hands from photos (HandTracker under the prior K)', () => {
+  it('covers all 21 landmarks and the bones between them of every solved hand', () => {
+    const photos = JSON.parse(readFileSync(new URL('../fixtures/hand-landmarks-photos.json', import.meta.url), 'utf8')).hands as
+      { photo: string; width: number; height: number; handedness: 'Left' | 'Right'; score: number; landmarks: number[][]; worldLandmarks: number[][] }[];
+    let solved = 0;
+    for (const h of photos) {
+      const K = priorIntrinsics(h.width, h.height);
+      const [state] = new HandTracker().update([{ landmarks: toPixels(h.landmarks), worldLandmarks: toMm(h.worldLandmarks), handedness: h.handedness, score: h.score }], K, 0);
+      if (!state!.joints) continue;
+      solved++;
+      const occ = new HandOccluder();
+      occ.fit([state!]);
+      const lm = state!.landmarks;
+      lm.forEach((p, i) => expect([h.photo, i, hits(occ, K, p) > 0]).toEqual([h.photo, i, true]));
+      for (const [a, b] of HAND_BONES) {
+        const mid = { x: (lm[a]!.x + lm[b]!.x) / 2, y: (lm[a]!.y + lm[b]!.y) / 2 };
+        expect([h.photo, a, b, hits(occ, K, mid) > 0]).toEqual([h.photo, a, b, true]);
+      }
+    }
+    expect(solved).toBe(photos.length - 1);
   });
 });
 

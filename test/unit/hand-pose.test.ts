@@ -2,6 +2,8 @@
  * Metric hand pose (src/tracking/hand/hand-pose.ts): a MediaPipe world-landmark hand placed at known poses
  * through a known K with 1 px noise, and MediaPipe's own recorded landmarks of a rendered hand.
  */
+import { readFileSync } from 'node:fs';
+import { priorIntrinsics } from '../../src/math/camera.js';
 import { HAND_POSE_WEIGHTS, solveHandPose } from '../../src/tracking/hand/hand-pose.js';
 import { HAND_PALM } from '../../src/tracking/hand/landmarks.js';
 import type { Vec3 } from '../../src/math/types.js';
@@ -66,6 +68,17 @@ describe('solveHandPose on a synthetic hand with 1 px noise', () => {
     expect(rotationAngleDeg(a.pose.rotation, b.pose.rotation)).toBeLessThan(1e-3);
   });
 
+  it('finds a hand upside down or turned away without a previous pose (the camera-aligned start alone does not)', () => {
+    for (const w of [[0, 0, Math.PI], [0.5, 0, Math.PI], [0, 2.8, 0.3]]) {
+      const R = axisAngleMatrix(w[0]!, w[1]!, w[2]!);
+      const image = imageOf(K_720, placeHand(OPEN_HAND_MM, R, { x: 20, y: 0, z: 450 }), 1, rng(2).gauss);
+      const solved = solveHandPose(image, OPEN_HAND_MM, K_720)!;
+      expect(solved).not.toBeNull();
+      expect(rotationAngleDeg(solved.pose.rotation, R)).toBeLessThan(3);
+      expect(solved.rms).toBeLessThan(2.5);
+    }
+  });
+
   it('down-weights one grossly wrong fingertip (robust)', () => {
     const R = axisAngleMatrix(0.1, 0.2, 0);
     const t = { x: 0, y: 0, z: 500 };
@@ -119,6 +132,22 @@ describe('solveHandPose on MediaPipe\'s recorded landmarks (96 views of a render
     console.log(`recorded views: RMS / palm size median ${rel[rel.length >> 1]!.toFixed(3)}, max ${rel[rel.length - 1]!.toFixed(3)} (gate 0.5)`);
     expect(rel.length).toBe(96);
   });
+  it('on photos (test/fixtures/hand-landmarks-photos.json, prior K): reprojects at 9-18 % of the palm size, at 15-60 cm; one frame refused', () => {
+    const photos = JSON.parse(readFileSync(new URL('../fixtures/hand-landmarks-photos.json', import.meta.url), 'utf8')).hands as
+      { photo: string; frame: number; width: number; height: number; landmarks: number[][]; worldLandmarks: number[][] }[];
+    const refused: string[] = [];
+    for (const h of photos) {
+      const solved = solveHandPose(toPixels(h.landmarks), toMm(h.worldLandmarks), priorIntrinsics(h.width, h.height));
+      if (!solved) { refused.push(`${h.photo}#${h.frame}`); continue; }
+      expect(solved.rms / solved.sizePx).toBeLessThan(0.2);
+      expect(solved.pose.translation.z).toBeGreaterThan(150);
+      expect(solved.pose.translation.z).toBeLessThan(600);
+    }
+    // The first frame of the close-up of a hand pointing down: MediaPipe's world and image landmarks disagree
+    // by 54 % of the palm size (40 px); the next frames of the same photo by 18 % and are kept.
+    expect(refused).toEqual(['hands_dorsal_spread.jpg#1']);
+  });
+
   it('weights: palm points count most, tips least', () => {
     for (const i of HAND_PALM) expect(HAND_POSE_WEIGHTS[i]).toBe(1);
     expect(Math.max(...[4, 8, 12, 16, 20].map((i) => HAND_POSE_WEIGHTS[i]!))).toBeLessThan(Math.min(...[6, 10, 14, 18].map((i) => HAND_POSE_WEIGHTS[i]!)));

@@ -128,6 +128,14 @@ function median(values: number[]): number {
   return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
 }
 
+/** Relative RMS (of the palm size) above which more starting poses are tried. */
+const RETRY_RELATIVE_RMS = 0.12;
+const ROLL_90 = [0, -1, 0, 1, 0, 0, 0, 0, 1];
+const ROLL_180 = [-1, 0, 0, 0, -1, 0, 0, 0, 1];
+const ROLL_270 = [0, 1, 0, -1, 0, 0, 0, 0, 1];
+/** Half a turn about the image's vertical axis: the back of the hand for the palm. */
+const TURN_OVER = [-1, 0, 0, 0, 1, 0, 0, 0, -1];
+
 /**
  * A start for the hand's pose: MediaPipe's world frame is roughly aligned with the camera's (x right, y
  * down), so the identity rotation, and the depth at which the model's palm spans the image's palm.
@@ -179,20 +187,31 @@ export function solveHandPose(
   const sizePx = palmSizePx(image);
   if (!(sizePx > 1)) return null;
 
-  // Several starts: the previous pose, the camera-aligned start, and the weak-perspective one (a nearly flat
-  // open hand has two mirror-like solutions; the aligned start picks MediaPipe's side).
-  const starts: (Pose | undefined)[] = [alignedStart(model, image, k), undefined];
-  if (options.previous) starts.unshift(options.previous);
-  let best: { pose: Pose; rms: number } | null = null;
-  for (const initial of starts) {
-    let fit: { pose: Pose; rms: number };
+  // Starts: the previous pose and the camera-aligned one; when neither explains the landmarks well, the
+  // weak-perspective start and the aligned one rolled about the viewing axis and turned over (a nearly
+  // flat open hand has mirror-like solutions; LM from a far start can stop in one).
+  const attempt = (initial: Pose | undefined): { pose: Pose; rms: number } | null => {
     try {
-      fit = solvePnp(model, image, k, initial ? { weights: base, initial, iterations: 20 } : { weights: base, iterations: 20 });
+      const fit = solvePnp(model, image, k, initial ? { weights: base, initial, iterations: 20 } : { weights: base, iterations: 20 });
+      return Number.isFinite(fit.rms) ? fit : null;
     } catch {
-      continue;
+      return null;
     }
-    if (Number.isFinite(fit.rms) && (!best || fit.rms < best.rms)) best = fit;
+  };
+  const found: { best: { pose: Pose; rms: number } | null } = { best: null };
+  const consider = (fit: { pose: Pose; rms: number } | null) => {
+    if (fit && (!found.best || fit.rms < found.best.rms)) found.best = fit;
+  };
+  const aligned = alignedStart(model, image, k);
+  if (options.previous) consider(attempt(options.previous));
+  consider(attempt(aligned));
+  if (!found.best || found.best.rms > RETRY_RELATIVE_RMS * sizePx) {
+    consider(attempt(undefined));
+    for (const R of [ROLL_90, ROLL_180, ROLL_270, TURN_OVER]) {
+      consider(attempt({ rotation: R, translation: aligned.translation }));
+    }
   }
+  const best = found.best;
   if (!best) return null;
 
   // Iteratively reweighted refinement (Huber): points far beyond the typical residual count less.
