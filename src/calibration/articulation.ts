@@ -11,6 +11,7 @@
  */
 import { crossArray, normalizeArray } from '../math/linalg.js';
 import type { V3 } from '../math/types.js';
+import { FINGER_CHAINS } from './hand-geometry.js';
 
 export interface ArticulationGroup {
   /** Landmark indices in the group (1 or 3). */
@@ -32,12 +33,6 @@ export const JOINT_STD_DEG = {
 } as const;
 
 const DEG = Math.PI / 180;
-const FINGERS: readonly (readonly [number, number, number, number])[] = [
-  [5, 6, 7, 8],
-  [9, 10, 11, 12],
-  [13, 14, 15, 16],
-  [17, 18, 19, 20],
-];
 
 function point(shape: ArrayLike<number>, i: number): V3 {
   return [shape[i * 3]!, shape[i * 3 + 1]!, shape[i * 3 + 2]!];
@@ -86,7 +81,7 @@ export function articulationGroups(shape: ArrayLike<number>, scale = 1): Articul
       { at: 3, axis: flexAxis(shape, 3, 4, normal), std: JOINT_STD_DEG.thumbIp * DEG },
     ],
   );
-  for (const [mcp, pip, dip, tip] of FINGERS) {
+  for (const [mcp, pip, dip, tip] of FINGER_CHAINS) {
     single(mcp);
     chain(
       [pip, dip, tip],

@@ -15,7 +15,7 @@ export const WRIST = 0;
 /** Wrist and the five knuckles that stay rigid while the fingers flex. */
 export const PALM_INDICES: readonly number[] = [0, 1, 5, 9, 13, 17];
 /** MCP, PIP, DIP, TIP of index, middle, ring, pinky. */
-export const FINGER_CHAINS: readonly (readonly number[])[] = [
+export const FINGER_CHAINS: readonly (readonly [number, number, number, number])[] = [
   [5, 6, 7, 8],
   [9, 10, 11, 12],
   [13, 14, 15, 16],
