@@ -21,6 +21,9 @@ const ts = () =>
   typescript({ tsconfig: './tsconfig.json', declaration: false, declarationDir: undefined, outDir: 'dist', noCheck: true });
 const minify = () => terser({ ecma: 2022, module: true, compress: { passes: 2 } });
 const external = (id) => id === 'three' || id.startsWith('three/');
+// ammo.js (the physics engine, loaded only for items with physics) is an Emscripten UMD script: commonjs turns
+// it into a module with a default export (its node-only branch's fs/path requires stay unresolved, never run).
+const ammo = () => commonjs({ include: /node_modules\/ammojs-typed\//, ignore: ['fs', 'path', 'crypto'] });
 
 export default [
   {
@@ -30,9 +33,11 @@ export default [
       plugin: 'src/plugin.ts',
       ...itemEntries,
       calibration: 'src/calibration/index.ts',
+      // createAmmoWorld(): a few hundred bytes; the engine and the world are its dynamic imports (own chunks)
+      physics: 'src/physics/load.ts',
     },
     external,
-    plugins: [resolve(), ts(), minify()],
+    plugins: [resolve(), ammo(), ts(), minify()],
     output: {
       dir: 'dist',
       format: 'es',
@@ -54,14 +59,14 @@ export default [
   },
   {
     input: 'src/standalone.ts',
-    plugins: [resolve(), ts(), minify()],
+    plugins: [resolve(), ammo(), ts(), minify()],
     output: { file: 'dist/truesize-tryon.standalone.js', format: 'es', inlineDynamicImports: true, sourcemap: true },
   },
   {
     // Classic script: no import/export/import.meta in the output. Rollup rewrites import.meta.url (the
     // workers' base) to document.currentScript.src, read once when the script runs (src/standalone-classic.ts).
     input: 'src/standalone-classic.ts',
-    plugins: [resolve(), ts(), terser({ ecma: 2022, compress: { passes: 2 } })],
+    plugins: [resolve(), ammo(), ts(), terser({ ecma: 2022, compress: { passes: 2 } })],
     output: { file: 'dist/truesize-tryon.classic.js', format: 'iife', name: 'TrueSizeTryOn', inlineDynamicImports: true, sourcemap: true },
   },
 ];
