@@ -128,8 +128,11 @@ function median(values: number[]): number {
   return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
 }
 
-/** Relative RMS (of the palm size) above which more starting poses are tried. */
-const RETRY_RELATIVE_RMS = 0.12;
+/**
+ * Relative RMS (of the palm size) above which more starting poses are tried: above what most real hands
+ * reach (median 0.13, test/unit/hand-pose.test.ts), far below a wrong basin (1 and more).
+ */
+const RETRY_RELATIVE_RMS = 0.25;
 const ROLL_90 = [0, -1, 0, 1, 0, 0, 0, 0, 1];
 const ROLL_180 = [-1, 0, 0, 0, -1, 0, 0, 0, 1];
 const ROLL_270 = [0, 1, 0, -1, 0, 0, 0, 0, 1];
@@ -187,9 +190,10 @@ export function solveHandPose(
   const sizePx = palmSizePx(image);
   if (!(sizePx > 1)) return null;
 
-  // Starts: the previous pose and the camera-aligned one; when neither explains the landmarks well, the
-  // weak-perspective start and the aligned one rolled about the viewing axis and turned over (a nearly
-  // flat open hand has mirror-like solutions; LM from a far start can stop in one).
+  // Starts: the previous pose, else (or when it fits poorly) the camera-aligned one; when neither explains
+  // the landmarks well, the weak-perspective start and the aligned one rolled about the viewing axis and
+  // turned over (LM from a far start stops in a wrong basin: a hand pointing down from the aligned start
+  // reprojects at 1.4 palm sizes).
   const attempt = (initial: Pose | undefined): { pose: Pose; rms: number } | null => {
     try {
       const fit = solvePnp(model, image, k, initial ? { weights: base, initial, iterations: 20 } : { weights: base, iterations: 20 });
@@ -202,10 +206,11 @@ export function solveHandPose(
   const consider = (fit: { pose: Pose; rms: number } | null) => {
     if (fit && (!found.best || fit.rms < found.best.rms)) found.best = fit;
   };
+  const poor = () => !found.best || found.best.rms > RETRY_RELATIVE_RMS * sizePx;
   const aligned = alignedStart(model, image, k);
   if (options.previous) consider(attempt(options.previous));
-  consider(attempt(aligned));
-  if (!found.best || found.best.rms > RETRY_RELATIVE_RMS * sizePx) {
+  if (poor()) consider(attempt(aligned));
+  if (poor()) {
     consider(attempt(undefined));
     for (const R of [ROLL_90, ROLL_180, ROLL_270, TURN_OVER]) {
       consider(attempt({ rotation: R, translation: aligned.translation }));
@@ -220,6 +225,8 @@ export function solveHandPose(
     const r = residuals(model, image, k, pose);
     if (!r.every(Number.isFinite)) break;
     const c = Math.max(1, 1.4826 * median(r)) * 2;
+    // No point beyond the threshold: the weights are the base ones, the pose is already their solution.
+    if (round === 0 && r.every((ri) => ri <= c)) break;
     const w = r.map((ri, i) => base[i]! * (ri <= c ? 1 : c / ri));
     try {
       pose = solvePnp(model, image, k, { weights: w, initial: pose, iterations: 10 }).pose;
