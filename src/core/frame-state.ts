@@ -72,7 +72,11 @@ export interface HandState {
    * frame (OpenCV: y down, z forward), or null when it could not be solved.
    */
   pose: Pose | null;
-  /** The 21 joints in the camera frame (mm) under `pose`, or null with it. */
+  /**
+   * The 21 joints in the camera frame (mm), or null with `pose`: each landmark back-projected to the depth
+   * of its model joint under `pose`, so they project exactly onto `landmarks` (the rigid average-hand
+   * model alone misses MediaPipe's landmarks by 9-33 % of the palm's image size).
+   */
   joints: readonly Vec3[] | null;
   scale: Readonly<HandScaleInfo>;
   /** Grey crop of the frame around the hand; only while calibration asks for it (`TryOnSession.setHandCrops`). */

@@ -1,0 +1,338 @@
+/**
+ * The try-on session: the frame loop (on an injectable clock) that sends frames to the tracker host, builds
+ * the FrameState from each result (frame builder), places the mounted items and the occluders (item
+ * host), steps the items' physics at a fixed rate and renders. DOM-free apart from what the source and
+ * the stage hand it; the viewer owns one session and the stage, and gives the session only its scene.
+ */
+import { Group } from 'three';
+import { TryOnError, toTryOnError } from '../core/errors.js';
+import type { TryOnFitDetail, TrackingState } from '../core/events.js';
+import type { SizeOption } from '../core/fit.js';
+import type { FrameState, HandScaleInfo, IntrinsicsSource, ScaleInfo, TrackerKind, TrackerNeeds } from '../core/frame-state.js';
+import type { ProductBase } from '../items/contract.js';
+import type { SpecWarning } from '../items/spec-validation.js';
+import type { Intrinsics } from '../math/types.js';
+import type { PhysicsWorld } from '../physics/world.js';
+import { HandOccluder } from '../render/hand-occluder.js';
+import { handOverlapsFace } from '../tracking/hand/hand-overlap.js';
+import { createHeadOccluder } from '../render/occluder.js';
+import type { FaceGateOptions } from '../tracking/face-gate.js';
+import type { TrackerResult } from '../tracking/protocol.js';
+import { animationFrameClock, type FrameClock } from './clock.js';
+import { FrameBuilder } from './frame-builder.js';
+import { FrameLoop } from './frame-loop.js';
+import { ItemSlots, type MountedItem, type MountOptions } from './item-host.js';
+import { TrackerHost, anyNeeds, unionNeeds, type ResolvedNeeds, type TrackerFactory, type TrackerHostOptions } from './tracker-host.js';
+
+export { FACE_CONFIRM_FRAMES } from './frame-builder.js';
+export type { MountOptions, MountedItem } from './item-host.js';
+
+/** A source of camera frames (the viewer implements it over a <video> or <img>). */
+export interface FrameSource {
+  readonly kind: 'camera' | 'image' | 'video';
+  /** Source size in pixels, or null before the first frame. */
+  size(): { width: number; height: number } | null;
+  /** A new frame since the last call, or null when there is none (a still image after its first frames). */
+  grab(): Promise<ImageBitmap> | null;
+}
+
+/** What the session draws into: the stage's scene, owned (configured, resized) by the viewer. */
+export interface SessionScene {
+  /** Items go under it (camera frame, mm, OpenGL axes). */
+  readonly root: Group;
+  /** Depth-only occluders, drawn first. */
+  readonly occluders: Group;
+  render(): void;
+  /** Loads the lighting environment (with the first item). */
+  useEnvironment(): Promise<void>;
+}
+
+export interface SessionHooks {
+  onTracking(state: TrackingState, reason?: string): void;
+  onFit(detail: TryOnFitDetail): void;
+  onError(error: TryOnError): void;
+  /** The intrinsics and scale in force for the current source. */
+  intrinsicsFor(width: number, height: number): { intrinsics: Intrinsics; source: IntrinsicsSource };
+  scale(): { irisDiameterMm: number; info: ScaleInfo; hand?: HandScaleInfo };
+  /** Called after every processed frame with the state the items saw. */
+  onFrame?(frame: FrameState, result: TrackerResult): void;
+  /** A product spec was accepted with fields it ignores (one call per field). */
+  onWarning?(warning: SpecWarning, productId: string): void;
+  /** Creates a physics world for an item that asks for one (the engine loads on first call). */
+  createPhysicsWorld?(): Promise<PhysicsWorld>;
+}
+
+export interface SessionOptions {
+  gate?: FaceGateOptions;
+  /** The clock of the frame loop (default: requestAnimationFrame); tests pass a fake one. */
+  clock?: FrameClock;
+  /** Creates the tracker (default: the tracking worker); tests pass a fake one. */
+  trackerFactory?: TrackerFactory;
+}
+
+/** Fit events at most this often per item, milliseconds. */
+const FIT_EVENT_INTERVAL_MS = 250;
+/** How far in front of the face (mm) a hand that covers it in the image is put, at least. */
+const HAND_IN_FRONT_MARGIN_MM = 25;
+/** Image distance (px) within which a hand counts as covering the face. */
+const HAND_OVERLAP_MARGIN_PX = 10;
+
+export class Session {
+  private readonly trackers: TrackerHost;
+  private readonly builder: FrameBuilder;
+  private readonly items: ItemSlots;
+  private readonly loop: FrameLoop;
+  private readonly clock: FrameClock;
+  private source: FrameSource | null = null;
+  private readonly headOccluder = createHeadOccluder();
+  private readonly handOccluder = new HandOccluder();
+  private trackingState: TrackingState = 'idle';
+  /** Trackers wanted outside items (the calibration flow asks for hands). */
+  private extraNeeds: ResolvedNeeds = unionNeeds();
+  private handCrops = false;
+  private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
+  private readonly lastFitAt = new Map<string, number>();
+  lastFrame: FrameState | null = null;
+  /** Milliseconds the SDK spent on the main thread per processed frame (pose, filter, scene update). */
+  lastSdkMs = 0;
+
+  constructor(
+    private readonly scene: SessionScene,
+    trackerOptions: () => TrackerHostOptions,
+    private readonly hooks: SessionHooks,
+    options: SessionOptions = {},
+  ) {
+    this.clock = options.clock ?? animationFrameClock;
+    this.builder = new FrameBuilder(options.gate ?? {});
+    this.trackers = new TrackerHost(trackerOptions, (r) => this.process(r), (e) => hooks.onError(e), options.trackerFactory);
+    this.items = new ItemSlots({
+      root: scene.root,
+      occluders: scene.occluders,
+      loadGltf: (url, signal) => this.loadGltf(url, signal),
+      createPhysicsWorld: () => hooks.createPhysicsWorld
+        ? hooks.createPhysicsWorld()
+        : Promise.reject(new TryOnError('asset-load-failed', 'No physics engine is configured for this session.')),
+      // Loaded with the first item only: the face-surface occluder's triangles and the lighting environment.
+      prepare: () => Promise.all([this.headOccluder.loadFaceSurface(), scene.useEnvironment()]).then(() => {}),
+      onWarning: (w, id) => hooks.onWarning?.(w, id),
+      onError: (e) => hooks.onError(e),
+    });
+    this.loop = new FrameLoop(this.clock, (_now, elapsed) => this.tick(elapsed));
+    scene.occluders.add(this.headOccluder.group);
+    scene.occluders.add(this.handOccluder.group);
+  }
+
+  /** The first mounted product (the one `setSize` and the size picker address by default). */
+  get product(): ProductBase | null {
+    return this.items.find()?.product ?? null;
+  }
+
+  get sizeId(): string | null {
+    return this.items.find()?.sizeId ?? null;
+  }
+
+  get sizes(): SizeOption[] {
+    const m = this.items.find();
+    return m ? this.items.sizes(m) : [];
+  }
+
+  /** Every mounted item, in mounting order. */
+  get mounted(): readonly MountedItem[] {
+    return this.items.mounted;
+  }
+
+  item(productId?: string): MountedItem | null {
+    return this.items.find(productId);
+  }
+
+  sizesOf(productId?: string): SizeOption[] {
+    const m = this.items.find(productId);
+    return m ? this.items.sizes(m) : [];
+  }
+
+  get tracking(): TrackingState {
+    return this.trackingState;
+  }
+
+  /** Forget the face's measured scale (after the scale reference changed, for example a card measurement). */
+  resetFace(): void {
+    this.builder.reset();
+  }
+
+  setSource(source: FrameSource | null): void {
+    this.source = source;
+    this.builder.reset();
+    if (source) this.start();
+  }
+
+  /** What the worker must run: the items' needs and the extra trackers. */
+  private needs(): ResolvedNeeds {
+    return unionNeeds(this.items.needs(), this.extraNeeds);
+  }
+
+  /**
+   * Makes the worker run what the items and the calibration flow need, plus `kinds`. A running worker with
+   * the same options only adds (or drops) tasks: adding hands for calibration neither restarts it nor
+   * downloads the wasm or a model again.
+   */
+  async ensureTrackers(kinds: Iterable<TrackerKind> = []): Promise<void> {
+    const extra: TrackerNeeds = {};
+    for (const k of kinds) {
+      if (k === 'hand') extra.hands = 1;
+      else if (k === 'face') extra.face = true;
+      else if (k === 'segmentation') extra.segmentation = true;
+      else if (k === 'pose') extra.pose = true;
+    }
+    await this.trackers.ensure(unionNeeds(this.needs(), extra));
+  }
+
+  /** Asks the tracker for a grey crop of every tracked hand (calibration's landmark refinement); off by default. */
+  setHandCrops(on: boolean): void {
+    this.handCrops = on;
+  }
+
+  /** Trackers wanted outside the items (the calibration flow). */
+  requestTrackers(kind: TrackerKind, on: boolean): void {
+    const n = { ...this.extraNeeds };
+    if (kind === 'hand') n.hands = on ? 1 : 0;
+    else if (kind === 'face') n.face = on;
+    else if (kind === 'segmentation') n.segmentation = on;
+    else n.pose = on;
+    this.extraNeeds = n;
+  }
+
+  /**
+   * Mounts a product: in place of the mounted ones, or beside them with `{ add: true }` (a product id
+   * already mounted is replaced). Rejects (keeping what was mounted) on an invalid spec or a failed load.
+   */
+  async mount(spec: unknown, resolveAsset: (p: string) => string, options: MountOptions = {}): Promise<MountedItem> {
+    const item = await this.items.mount(spec, resolveAsset, options, async (needs) => {
+      const kept = options.add ? this.items.needs() : unionNeeds();
+      await this.trackers.ensure(unionNeeds(kept, needs, this.extraNeeds));
+    });
+    this.lastFitAt.delete(item.product.id);
+    // Tasks no item needs any more (the replaced product's) are dropped.
+    this.trackers.ensure(this.needs()).catch((e: unknown) => this.hooks.onError(toTryOnError(e, 'asset-load-failed', 'Could not reconfigure the tracker')));
+    if (this.lastFrame) this.apply(this.lastFrame);
+    this.start();
+    return item;
+  }
+
+  async setSize(sizeId: string, productId?: string): Promise<{ from: string; to: string; productId: string }> {
+    const m = this.items.find(productId);
+    if (!m) {
+      throw new TryOnError('not-mounted', productId === undefined
+        ? 'setSize() needs a mounted product: call mount(productSpec) first.'
+        : `No mounted product has the id "${productId}".`);
+    }
+    const change = await this.items.setSize(m, sizeId);
+    this.lastFitAt.delete(m.product.id);
+    if (this.lastFrame) this.apply(this.lastFrame);
+    return change;
+  }
+
+  /** Unmounts one product, or all without an id. */
+  unmount(productId?: string): void {
+    this.items.unmount(productId);
+    if (productId === undefined) this.lastFitAt.clear();
+    else this.lastFitAt.delete(productId);
+  }
+
+  private async loadGltf(url: string, signal: AbortSignal): Promise<Group> {
+    // The glTF loader downloads only when a product with a model is mounted.
+    this.gltf ??= import('three/examples/jsm/loaders/GLTFLoader.js').then((m) => new m.GLTFLoader());
+    try {
+      const gltf = await (await this.gltf).loadAsync(url);
+      if (signal.aborted) throw new TryOnError('aborted', 'The product was unmounted while its model loaded.');
+      const group = new Group();
+      group.add(gltf.scene);
+      return group;
+    } catch (error) {
+      throw toTryOnError(error, 'asset-load-failed', `Could not load the glTF model ${url}`);
+    }
+  }
+
+  start(): void {
+    this.loop.start();
+  }
+
+  stop(): void {
+    this.loop.stop();
+  }
+
+  /** One display frame: send a frame to the tracker if it is free, step the items, render. */
+  private tick(elapsedSeconds: number): void {
+    const needs = this.needs();
+    if (this.source && anyNeeds(needs)) {
+      const source = this.source;
+      this.trackers.send(() => source.grab(), {
+        face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops,
+      }, () => this.clock.now());
+    }
+    if (this.items.step(elapsedSeconds) > 0) this.scene.root.updateMatrixWorld(true);
+    this.scene.render();
+  }
+
+  /** Builds the frame state from a tracker result and updates the scene (public for tests and benchmarks). */
+  process(result: TrackerResult): FrameState {
+    const started = performance.now();
+    const { intrinsics, source } = this.hooks.intrinsicsFor(result.width, result.height);
+    const scale = this.hooks.scale();
+    const built = this.builder.build(result, {
+      intrinsics, intrinsicsSource: source, irisDiameterMm: scale.irisDiameterMm, scale: scale.info,
+      ...(scale.hand ? { handScale: scale.hand } : {}),
+      needs: this.items.needs(),
+    });
+    if (built.faceLost) this.items.resetFit();
+    const frame = built.frame;
+    this.lastFrame = frame;
+    if (built.tracking !== this.trackingState) {
+      this.trackingState = built.tracking;
+      this.hooks.onTracking(built.tracking, built.reason);
+    }
+    this.apply(frame);
+    this.lastSdkMs = performance.now() - started;
+    this.hooks.onFrame?.(frame, result);
+    return frame;
+  }
+
+  /** Places the occluders and the items for a frame, and reports fits. */
+  private apply(frame: FrameState): void {
+    const occlusion = this.items.occlusion();
+    this.headOccluder.fit(occlusion.head ? frame.face : null);
+    const limit = handDepthLimit(frame);
+    const face = frame.face;
+    this.handOccluder.fit(occlusion.hands ? frame.hands : [], {
+      frontOf: (hand) => (limit !== undefined && face && handOverlapsFace(hand.landmarks, face.landmarks, HAND_OVERLAP_MARGIN_PX) ? limit : undefined),
+    });
+    const reported = this.items.update(frame);
+    this.scene.root.updateMatrixWorld(true);
+    for (const m of reported) {
+      const last = this.lastFitAt.get(m.product.id) ?? -Infinity;
+      if (!m.fit || frame.time - last <= FIT_EVENT_INTERVAL_MS) continue;
+      this.lastFitAt.set(m.product.id, frame.time);
+      this.hooks.onFit({ ...m.fit, productId: m.product.id, sizeId: m.sizeId, scaleSource: frame.scale.source });
+    }
+  }
+
+  dispose(): void {
+    this.stop();
+    this.unmount();
+    this.trackers.dispose();
+    this.source = null;
+  }
+}
+
+/**
+ * The depth a hand seen over the face must be in front of: it is nearer than the face (it would be hidden
+ * otherwise), while its prior-scaled depth can be off by 10 %; so the hand occluder keeps every joint of
+ * such a hand at least HAND_IN_FRONT_MARGIN_MM in front of the face's nearest point. Hands beside the face
+ * keep their own depth.
+ */
+function handDepthLimit(frame: FrameState): number | undefined {
+  const face = frame.face;
+  if (!face) return undefined;
+  let nearest = Infinity;
+  for (const p of face.points) if (p.z < nearest) nearest = p.z;
+  return Number.isFinite(nearest) ? nearest - HAND_IN_FRONT_MARGIN_MM : undefined;
+}

@@ -1,0 +1,293 @@
+/**
+ * The session under a fake clock and a fake tracker: what mounted items see frame by frame. Real face
+ * landmarks (test/fixtures/face-landmarks-sequence.json, recorded MediaPipe output of a 640x480 clip)
+ * stand in for the worker; the clock is advanced by hand, so every step is reproducible.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { Group, Matrix4, Mesh, BoxGeometry } from 'three';
+import { Session, type FrameSource, type SessionHooks } from '../../src/session/session.js';
+import type { FrameClock } from '../../src/session/clock.js';
+import type { Tracker } from '../../src/session/tracker-host.js';
+import type { TrackerTasks } from '../../src/tracking/tracker-client.js';
+import type { TrackerResult } from '../../src/tracking/protocol.js';
+import { registerItemType } from '../../src/items/registry.js';
+import type { FrameState, ItemHost, ItemPlugin, ProductBase, TrackerNeeds } from '../../src/plugin.js';
+import { priorIntrinsics } from '../../src/math/camera.js';
+import { FIXED_STEP_SECONDS } from '../../src/session/item-host.js';
+
+const sequence = JSON.parse(readFileSync(join(process.cwd(), 'test/fixtures/face-landmarks-sequence.json'), 'utf8')) as {
+  width: number; height: number; frames: { t_ms: number; landmarks: number[][] }[];
+};
+
+class FakeClock implements FrameClock {
+  time = 0;
+  private next = 1;
+  private callbacks = new Map<number, () => void>();
+  now(): number { return this.time; }
+  request(cb: () => void): number { const h = this.next++; this.callbacks.set(h, cb); return h; }
+  cancel(h: number): void { this.callbacks.delete(h); }
+  /** One display frame of `ms`. */
+  frame(ms: number): void {
+    this.time += ms;
+    const due = [...this.callbacks.values()];
+    this.callbacks.clear();
+    for (const cb of due) cb();
+  }
+}
+
+const flush = () => new Promise<void>((r) => setImmediate(r));
+
+/** Hand landmarks of a plausible open right hand (px) and world landmarks (m), for hand-only items. */
+function fakeHand(cx: number, cy: number): { landmarks: Float32Array; worldLandmarks: Float32Array } {
+  // A flat hand model: wrist at the origin, fingers up (-y), 9 cm long, in metres.
+  const world: number[][] = [[0, 0, 0]];
+  const fingers = [-0.035, -0.015, 0.0, 0.017, 0.033];
+  fingers.forEach((x, f) => {
+    for (let j = 1; j <= 4; j++) world.push([x * (1 + j * 0.1), -(f === 0 ? 0.02 : 0.045) - j * 0.012, 0]);
+  });
+  const landmarks = new Float32Array(63);
+  const w = new Float32Array(63);
+  world.forEach((p, i) => {
+    w.set([p[0]!, p[1]!, p[2]!], i * 3);
+    // Seen from 400 mm through a 600 px focal length.
+    landmarks.set([cx + (p[0]! * 600) / 0.4, cy + (p[1]! * 600) / 0.4, 0], i * 3);
+  });
+  return { landmarks, worldLandmarks: w };
+}
+
+class FakeTracker implements Tracker {
+  configured: TrackerTasks[] = [];
+  tracked = 0;
+  hands = 0;
+  private frame = 0;
+  async start(): Promise<void> {}
+  async configure(tasks: TrackerTasks): Promise<void> { this.configured.push(tasks); }
+  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean }): Promise<TrackerResult> {
+    this.tracked++;
+    const f = sequence.frames[this.frame++ % sequence.frames.length]!;
+    const faces = what.face
+      ? [{ landmarks: Float32Array.from(f.landmarks.flatMap((p) => [p[0]!, p[1]!, p[2] ?? 0])) }]
+      : [];
+    const hands = what.hands
+      ? Array.from({ length: this.hands }, (_, i) => ({ ...fakeHand(150 + i * 300, 380), handedness: i ? 'Left' as const : 'Right' as const, score: 0.95 }))
+      : [];
+    return { type: 'result', id: this.tracked, timestamp, width: sequence.width, height: sequence.height, faces, hands, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
+  }
+  dispose(): void {}
+}
+
+interface ProbeProduct extends ProductBase { needs: TrackerNeeds }
+
+/** A test plugin that records what it sees. */
+function probePlugin(type: string, log: { frames: FrameState[]; steps: number[]; hosts: ItemHost[]; disposed: number }): ItemPlugin<ProbeProduct> {
+  return {
+    type,
+    validate(spec) {
+      const s = spec as { id?: unknown; needs?: TrackerNeeds; sizes?: { id: string }[] };
+      if (typeof s.id !== 'string') throw Object.assign(new Error('id'), { code: 'invalid-spec' });
+      return { type, id: s.id, sizes: s.sizes ?? [{ id: 'one' }, { id: 'two' }], needs: s.needs ?? { face: true } };
+    },
+    needs: (p) => p.needs,
+    sizes: (p) => p.sizes.map((s) => ({ id: s.id, label: s.id })),
+    async create(product, host) {
+      log.hosts.push(host);
+      const group = new Group();
+      group.matrixAutoUpdate = false;
+      const part = new Mesh(new BoxGeometry(1, 1, 1));
+      part.name = 'far-part';
+      group.add(part);
+      let size = 'one';
+      return {
+        group,
+        async setSize(id) { size = id; },
+        update(frame) {
+          log.frames.push(frame);
+          const visible = product.needs.face ? frame.face !== null : frame.hands.length > 0;
+          return {
+            matrix: visible ? new Matrix4().makeTranslation(0, 0, -500) : null,
+            parts: { 'far-part': frame.time % 2 ? null : new Matrix4() },
+            fit: { measures: { width: size === 'one' ? 10 + (log.frames.length % 3) : 20 }, recommendedSize: 'one' },
+          };
+        },
+        step(dt) { log.steps.push(dt); },
+        dispose() { log.disposed++; },
+      };
+    },
+  };
+}
+
+const renders = { count: 0 };
+function makeSession(clock: FakeClock, tracker: FakeTracker, events: { tracking: string[]; fits: { productId: string; measures: Record<string, number> }[]; errors: unknown[] }) {
+  const scene = { root: new Group(), occluders: new Group(), render: () => { renders.count++; }, useEnvironment: async () => {} };
+  const hooks: SessionHooks = {
+    onTracking: (s) => events.tracking.push(s),
+    onFit: (d) => events.fits.push({ productId: d.productId, measures: { ...d.measures } }),
+    onError: (e) => events.errors.push(e),
+    intrinsicsFor: (w, h) => ({ intrinsics: priorIntrinsics(w, h), source: 'prior' }),
+    scale: () => ({ irisDiameterMm: 11.7, info: { source: 'iris', expectedError: 0.045 } }),
+  };
+  const session = new Session(scene, () => ({ workerUrl: 'w.js', wasmBase: '/wasm', faceModelUrl: 'face.task', handModelUrl: 'hand.task', segmentationModelUrl: 'selfie.tflite' }), hooks, {
+    clock, trackerFactory: () => tracker,
+  });
+  const source: FrameSource = { kind: 'video', size: () => ({ width: 640, height: 480 }), grab: () => Promise.resolve({} as ImageBitmap) };
+  return { session, scene, source };
+}
+
+const log = () => ({ frames: [] as FrameState[], steps: [] as number[], hosts: [] as ItemHost[], disposed: 0 });
+const events = () => ({ tracking: [] as string[], fits: [] as { productId: string; measures: Record<string, number> }[], errors: [] as unknown[] });
+
+async function run(clock: FakeClock, frames: number, ms: number): Promise<void> {
+  for (let i = 0; i < frames; i++) {
+    clock.frame(ms);
+    await flush();
+  }
+}
+
+describe('Session under a fake clock', () => {
+  const faceLog = log();
+  const handLog = log();
+  beforeAll(() => {
+    registerItemType('probe-face', probePlugin('probe-face', faceLog));
+    registerItemType('probe-hand', probePlugin('probe-hand', handLog));
+  });
+  beforeEach(() => {
+    for (const l of [faceLog, handLog]) { l.frames.length = 0; l.steps.length = 0; l.hosts.length = 0; l.disposed = 0; }
+  });
+
+  it('feeds each tracker result to the item once, confirms a face after three frames, and emits tracking changes', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    const { session, source } = makeSession(clock, tracker, ev);
+    await session.mount({ type: 'probe-face', id: 'a' }, (p) => p);
+    expect(tracker.configured.at(-1)).toEqual({ face: { modelUrl: 'face.task' }, hands: null, segmentation: null, pose: null });
+    session.setSource(source);
+    await run(clock, 10, 1000 / 60);
+    expect(tracker.tracked).toBe(10);
+    expect(faceLog.frames.length).toBe(10);
+    // Frames 1-2 are unconfirmed (no face shown), from frame 3 on the face is there.
+    expect(faceLog.frames.slice(0, 2).every((f) => f.face === null)).toBe(true);
+    expect(faceLog.frames.slice(2).every((f) => f.face !== null)).toBe(true);
+    expect(ev.tracking).toEqual(['searching', 'tracking']);
+    // Times come from the injected clock.
+    expect(faceLog.frames[0]!.time).toBeCloseTo(1000 / 60, 6);
+    // The frame state carries the new fields.
+    const f = faceLog.frames.at(-1)!;
+    expect(f.segmentation).toBeNull();
+    expect(f.body).toBeNull();
+    expect(f.hands).toEqual([]);
+    session.dispose();
+    expect(faceLog.disposed).toBe(1);
+  });
+
+  it('steps items at a fixed rate on the display clock: 30 and 60 Hz give the same steps', async () => {
+    const counts: number[] = [];
+    for (const hz of [30, 60]) {
+      const clock = new FakeClock();
+      const { session, source } = makeSession(clock, new FakeTracker(), events());
+      await session.mount({ type: 'probe-face', id: 'a' }, (p) => p);
+      session.setSource(source);
+      faceLog.steps.length = 0;
+      await run(clock, hz * 2, 1000 / hz);
+      counts.push(faceLog.steps.length);
+      expect(new Set(faceLog.steps)).toEqual(new Set([FIXED_STEP_SECONDS]));
+      session.dispose();
+    }
+    // 2 s at 60 steps per second, whatever the display rate (the first frame has no elapsed time).
+    expect(Math.abs(counts[0]! - counts[1]!)).toBeLessThanOrEqual(2);
+    expect(counts[1]!).toBeGreaterThanOrEqual(117);
+    expect(counts[1]!).toBeLessThanOrEqual(120);
+  });
+
+  it('a stall of 1 s steps at most 5 times instead of spiralling', async () => {
+    const clock = new FakeClock();
+    const { session, source } = makeSession(clock, new FakeTracker(), events());
+    await session.mount({ type: 'probe-face', id: 'a' }, (p) => p);
+    session.setSource(source);
+    await run(clock, 2, 16);
+    faceLog.steps.length = 0;
+    await run(clock, 1, 1000);
+    expect(faceLog.steps.length).toBe(5);
+    session.dispose();
+  });
+
+  it('mounts several items with the union of their needs, tracks hands for a hand item and drops tasks on unmount', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    tracker.hands = 2;
+    const ev = events();
+    const { session, source } = makeSession(clock, tracker, ev);
+    await session.mount({ type: 'probe-face', id: 'glasses-1' }, (p) => p);
+    await session.mount({ type: 'probe-hand', id: 'ring-1', needs: { hands: 2, segmentation: true } }, (p) => p, { add: true });
+    expect(session.mounted.map((m) => m.product.id)).toEqual(['glasses-1', 'ring-1']);
+    expect(tracker.configured.at(-1)).toEqual({
+      face: { modelUrl: 'face.task' }, hands: { modelUrl: 'hand.task', numHands: 2 }, segmentation: { modelUrl: 'selfie.tflite' }, pose: null,
+    });
+    session.setSource(source);
+    await run(clock, 6, 1000 / 60);
+    // Both items see the same frames, with two hands that keep their ids.
+    expect(handLog.frames.length).toBe(6);
+    expect(faceLog.frames.length).toBe(6);
+    const ids = handLog.frames.map((f) => f.hands.map((h) => h.id).join(','));
+    expect(new Set(ids.slice(1)).size).toBe(1);
+    expect(handLog.frames.at(-1)!.hands.map((h) => h.handedness).sort()).toEqual(['Left', 'Right']);
+    expect(handLog.frames.at(-1)!.hands.every((h) => h.pose !== null && h.joints?.length === 21)).toBe(true);
+    // Sizes are per item; setSize addresses one by id.
+    await session.setSize('two', 'ring-1');
+    expect(session.item('ring-1')!.sizeId).toBe('two');
+    expect(session.item('glasses-1')!.sizeId).toBe('one');
+    await run(clock, 3, 1000 / 60);
+    const ringFit = ev.fits.filter((f) => f.productId === 'ring-1').at(-1)!;
+    expect(ringFit.measures.width).toBe(20);
+    // Named parts: hidden or placed per frame.
+    const part = session.item('glasses-1')!.instance.group.getObjectByName('far-part')!;
+    expect(typeof part.visible).toBe('boolean');
+    // Unmounting the hand item drops hands and segmentation from the worker.
+    session.unmount('ring-1');
+    await session.ensureTrackers();
+    expect(tracker.configured.at(-1)).toEqual({ face: { modelUrl: 'face.task' }, hands: null, segmentation: null, pose: null });
+    expect(handLog.disposed).toBe(1);
+    session.dispose();
+  });
+
+  it('a hand-only item follows the hands for the tracking state', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    const { session, source } = makeSession(clock, tracker, ev);
+    await session.mount({ type: 'probe-hand', id: 'watch', needs: { hands: 1 } }, (p) => p);
+    session.setSource(source);
+    await run(clock, 2, 1000 / 60);
+    expect(session.tracking).toBe('searching');
+    tracker.hands = 1;
+    await run(clock, 2, 1000 / 60);
+    expect(session.tracking).toBe('tracking');
+    tracker.hands = 0;
+    await run(clock, 2, 1000 / 60);
+    expect(ev.tracking).toEqual(['searching', 'tracking', 'lost']);
+    session.dispose();
+  });
+
+  it('reports fit measures as medians and keeps the previous item when a mount fails', async () => {
+    const clock = new FakeClock();
+    const ev = events();
+    const { session, source } = makeSession(clock, new FakeTracker(), ev);
+    await session.mount({ type: 'probe-face', id: 'a' }, (p) => p);
+    session.setSource(source);
+    await run(clock, 40, 1000 / 60);
+    // The raw measure cycles 10, 11, 12: its median is 11.
+    expect(session.item('a')!.fit!.measures.width).toBe(11);
+    await expect(session.mount({ type: 'probe-face' }, (p) => p)).rejects.toBeTruthy();
+    await expect(session.mount({ type: 'no-such-type', id: 'x' }, (p) => p)).rejects.toMatchObject({ code: 'invalid-spec' });
+    expect(session.mounted.map((m) => m.product.id)).toEqual(['a']);
+    // The host gives each item occluder access and a fixed step.
+    const host = faceLog.hosts.at(-1)!;
+    expect(host.fixedStep).toBeCloseTo(1 / 60, 9);
+    expect(host.occluders.head.enabled).toBe(true);
+    host.occluders.head.enabled = false;
+    expect(session.item('a')!.occlusion.head).toBe(false);
+    await expect(host.physics()).rejects.toMatchObject({ code: 'asset-load-failed' });
+    session.dispose();
+  });
+});
