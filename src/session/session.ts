@@ -90,6 +90,7 @@ export class Session {
   /** Trackers wanted outside items (the calibration flow asks for hands). */
   private extraNeeds: ResolvedNeeds = unionNeeds();
   private handCrops = false;
+  private handOcclusion = true;
   private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
   private readonly lastFitAt = new Map<string, number>();
   lastFrame: FrameState | null = null;
@@ -165,9 +166,25 @@ export class Session {
     if (source) this.start();
   }
 
-  /** What the worker must run: the items' needs and the extra trackers. */
+  /**
+   * Whether the shopper's hands hide the items they cover (the viewer's `hand-occlusion` attribute). With
+   * it, a face item has one hand tracked too, so that a hand raised in front of the face hides the glasses
+   * where it covers them; it costs the hand landmarker's time per frame (`npm run bench`).
+   */
+  setHandOcclusion(on: boolean): void {
+    this.handOcclusion = on;
+    if (this.items.mounted.length) {
+      this.trackers.ensure(this.needs()).catch((e: unknown) => this.hooks.onError(toTryOnError(e, 'asset-load-failed', 'Could not reconfigure the tracker')));
+    }
+  }
+
+  /** What the worker must run: the items' needs, the hands their occlusion needs, and the extra trackers. */
   private needs(): ResolvedNeeds {
-    return unionNeeds(this.items.needs(), this.extraNeeds);
+    return unionNeeds(this.items.needs(), this.occlusionNeeds(this.items.needs(), this.items.occlusion().hands), this.extraNeeds);
+  }
+
+  private occlusionNeeds(items: TrackerNeeds, handsOccluding: boolean): TrackerNeeds {
+    return this.handOcclusion && handsOccluding && items.face ? { hands: 1 } : {};
   }
 
   /**
@@ -208,7 +225,8 @@ export class Session {
   async mount(spec: unknown, resolveAsset: (p: string) => string, options: MountOptions = {}): Promise<MountedItem> {
     const item = await this.items.mount(spec, resolveAsset, options, async (needs) => {
       const kept = options.add ? this.items.needs() : unionNeeds();
-      await this.trackers.ensure(unionNeeds(kept, needs, this.extraNeeds));
+      const all = unionNeeds(kept, needs);
+      await this.trackers.ensure(unionNeeds(all, this.occlusionNeeds(all, true), this.extraNeeds));
     });
     this.lastFitAt.delete(item.product.id);
     // Tasks no item needs any more (the replaced product's) are dropped.

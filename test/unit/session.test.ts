@@ -161,6 +161,10 @@ describe('Session under a fake clock', () => {
     const ev = events();
     const { session, source } = makeSession(clock, tracker, ev);
     await session.mount({ type: 'probe-face', id: 'a' }, (p) => p);
+    // A face item has one hand tracked for hand occlusion, unless the page turns it off.
+    expect(tracker.configured.at(-1)).toEqual({ face: { modelUrl: 'face.task' }, hands: { modelUrl: 'hand.task', numHands: 1 }, segmentation: null, pose: null });
+    session.setHandOcclusion(false);
+    await flush();
     expect(tracker.configured.at(-1)).toEqual({ face: { modelUrl: 'face.task' }, hands: null, segmentation: null, pose: null });
     session.setSource(source);
     await run(clock, 10, 1000 / 60);
@@ -246,7 +250,7 @@ describe('Session under a fake clock', () => {
     // Unmounting the hand item drops hands and segmentation from the worker.
     session.unmount('ring-1');
     await session.ensureTrackers();
-    expect(tracker.configured.at(-1)).toEqual({ face: { modelUrl: 'face.task' }, hands: null, segmentation: null, pose: null });
+    expect(tracker.configured.at(-1)).toEqual({ face: { modelUrl: 'face.task' }, hands: { modelUrl: 'hand.task', numHands: 1 }, segmentation: null, pose: null });
     expect(handLog.disposed).toBe(1);
     session.dispose();
   });
