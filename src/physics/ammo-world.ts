@@ -23,6 +23,12 @@
  *   by at most 0.5 %), and the defaults are 30 solver iterations and 1/480 s sub-steps (measured in
  *   docs/physics.md: period within 0.1 % of the physical pendulum's, stretch 0.04 mm, 99 % of the
  *   amplitude left after 4 s).
+ * - Springs and dampers: Bullet's btGeneric6DofSpringConstraint spring is a motor whose "damping" factor is
+ *   not a viscous damping (it brakes the joint up to the spring force, and what a factor does depends on the
+ *   units, the sub-step and the solver iterations). The spring is used undamped (factor 1e6: a Hooke spring,
+ *   period within 0.2 % of 2 pi sqrt(m / k) here), and the joint's `damping` is a viscous damper applied by
+ *   this world before each sub-step: an impulse -c v h on the joint's relative velocity along each of its
+ *   axes (linear: at the pivots; angular: about frame A's axes), limited so it never reverses the motion.
  * - Kinematic bodies: CF_KINEMATIC_OBJECT and DISABLE_DEACTIVATION, moved through their motion state
  *   before each sub-step (Bullet derives their velocity from it). Dynamic bodies: DISABLE_DEACTIVATION too,
  *   so an earring at rest does not fall asleep and ignore the head when it moves again.
@@ -43,6 +49,11 @@ const MM_PER_UNIT = 10;
 /** Spring rates: N/mm = 1000 kg/s^2 (the same in every length unit); N mm/rad = 1e-3 kg m^2/s^2 = 10 kg cm^2/s^2. */
 const LINEAR_RATE_TO_ENGINE = 1000;
 const ANGULAR_RATE_TO_ENGINE = 10;
+/** Dampers: N s/mm = 1000 kg/s; N mm s/rad = 10 kg cm^2/s (the same factors). */
+const LINEAR_DAMPING_TO_ENGINE = 1000;
+const ANGULAR_DAMPING_TO_ENGINE = 10;
+/** Bullet's spring "damping" factor that leaves its motor spring undamped (see above). */
+const UNDAMPED_SPRING = 1e6;
 
 // Bullet's flags (btCollisionObject.h): not exported by ammo.js as constants.
 const CF_KINEMATIC_OBJECT = 2;
@@ -95,7 +106,7 @@ function unitQuaternion(q: Quaternion | undefined, name: string): [number, numbe
 class AmmoBody implements RigidBody {
   readonly constraints = new Set<AmmoConstraint>();
   removed = false;
-  /** kg, and the shape's inertia about the centre (engine units, kg cm^2), for the inertia floor. */
+  /** kg, and the inertia about the centre (engine units, kg cm^2; after the floor), for the floor and the dampers. */
   mass = 0;
   readonly inertia = { x: 0, y: 0, z: 0 };
   /** The longest lever (engine units) from the centre to a joint pivot so far. */
@@ -157,14 +168,45 @@ class AmmoBody implements RigidBody {
   }
 }
 
+/** A joint's viscous damper (engine units): coefficients per axis and the joint frames. */
+interface Damper {
+  /** Linear x y z (kg/s) then angular x y z (kg cm^2/s). */
+  c: number[];
+  /** Pivots in the bodies' local frames (cm) and frame A's rotation in body A. */
+  pivotA: [number, number, number];
+  pivotB: [number, number, number];
+  rotationA: [number, number, number, number];
+}
+
 class AmmoConstraint implements Constraint {
   removed = false;
   constructor(
     readonly bodyA: AmmoBody,
     readonly bodyB: AmmoBody,
     readonly joint: AmmoModule.btGeneric6DofSpringConstraint,
+    readonly damper: Damper | null,
   ) {}
 }
+
+type V3 = [number, number, number];
+type Q4 = [number, number, number, number];
+/** q ⊗ r. */
+const qmul = (q: readonly number[], r: readonly number[]): Q4 => [
+  q[3]! * r[0]! + q[0]! * r[3]! + q[1]! * r[2]! - q[2]! * r[1]!,
+  q[3]! * r[1]! - q[0]! * r[2]! + q[1]! * r[3]! + q[2]! * r[0]!,
+  q[3]! * r[2]! + q[0]! * r[1]! - q[1]! * r[0]! + q[2]! * r[3]!,
+  q[3]! * r[3]! - q[0]! * r[0]! - q[1]! * r[1]! - q[2]! * r[2]!,
+];
+/** v rotated by q. */
+function qrot(q: readonly number[], v: readonly number[]): V3 {
+  const [x, y, z, w] = q as Q4;
+  const tx = 2 * (y * v[2]! - z * v[1]!);
+  const ty = 2 * (z * v[0]! - x * v[2]!);
+  const tz = 2 * (x * v[1]! - y * v[0]!);
+  return [v[0]! + w * tx + (y * tz - z * ty), v[1]! + w * ty + (z * tx - x * tz), v[2]! + w * tz + (x * ty - y * tx)];
+}
+const cross = (a: readonly number[], b: readonly number[]): V3 => [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];
+const dot = (a: readonly number[], b: readonly number[]): number => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
 
 export class AmmoWorld implements PhysicsWorld {
   private readonly live = new Set<object>();
@@ -174,6 +216,7 @@ export class AmmoWorld implements PhysicsWorld {
   private readonly bodies = new Set<AmmoBody>();
   private readonly kinematic = new Set<AmmoBody>();
   private readonly joints = new Set<AmmoConstraint>();
+  private readonly dampers = new Set<AmmoConstraint>();
   private readonly internalStep: number;
   private readonly maxSubSteps: number;
   private readonly minInertiaRatio: number;
@@ -187,6 +230,7 @@ export class AmmoWorld implements PhysicsWorld {
   private readonly t0: AmmoModule.btTransform;
   private readonly t1: AmmoModule.btTransform;
   private readonly v0: AmmoModule.btVector3;
+  private readonly v1: AmmoModule.btVector3;
   private readonly q0: AmmoModule.btQuaternion;
 
   constructor(private readonly ammo: AmmoApi, options: AmmoWorldOptions = {}) {
@@ -204,6 +248,7 @@ export class AmmoWorld implements PhysicsWorld {
     this.t0 = this.track(new A.btTransform());
     this.t1 = this.track(new A.btTransform());
     this.v0 = this.track(new A.btVector3(0, 0, 0));
+    this.v1 = this.track(new A.btVector3(0, 0, 0));
     this.q0 = this.track(new A.btQuaternion(0, 0, 0, 1));
     const iterations = options.solverIterations === undefined ? 30 : Math.max(1, Math.round(positive(options.solverIterations, 'solverIterations')));
     this.world.getSolverInfo().set_m_numIterations(iterations);
@@ -277,28 +322,37 @@ export class AmmoWorld implements PhysicsWorld {
     joint.setAngularLowerLimit(ang(finite(options.angularLower ?? zero, 'angularLower')));
     joint.setAngularUpperLimit(ang(finite(options.angularUpper ?? zero, 'angularUpper')));
     let springs = false;
+    const c: number[] = [];
     for (let i = 0; i < 6; i++) {
+      const d = options.damping?.[i] ?? 0;
+      if (!Number.isFinite(d) || d < 0) throw invalid(`damping[${i}] must be a number >= 0 (got ${d})`);
+      c.push(d * (i < 3 ? LINEAR_DAMPING_TO_ENGINE : ANGULAR_DAMPING_TO_ENGINE));
       const k = options.stiffness?.[i] ?? 0;
       if (!Number.isFinite(k) || k < 0) throw invalid(`stiffness[${i}] must be a number >= 0 (got ${k})`);
       if (k === 0) continue;
       springs = true;
       joint.enableSpring(i, true);
       joint.setStiffness(i, k * (i < 3 ? LINEAR_RATE_TO_ENGINE : ANGULAR_RATE_TO_ENGINE));
-      const d = options.damping?.[i];
-      if (d !== undefined) {
-        if (!Number.isFinite(d) || d < 0) throw invalid(`damping[${i}] must be a number >= 0 (got ${d})`);
-        joint.setDamping(i, d);
-      }
+      joint.setDamping(i, UNDAMPED_SPRING);
     }
+    const damper: Damper | null = c.some((x) => x > 0)
+      ? {
+          c,
+          pivotA: [options.pivotA.x * UNITS_PER_MM, options.pivotA.y * UNITS_PER_MM, options.pivotA.z * UNITS_PER_MM],
+          pivotB: [options.pivotB.x * UNITS_PER_MM, options.pivotB.y * UNITS_PER_MM, options.pivotB.z * UNITS_PER_MM],
+          rotationA: unitQuaternion(options.rotationA, 'rotationA'),
+        }
+      : null;
     this.world.addConstraint(joint, true);
     if (springs) joint.setEquilibriumPoint();
     this.raiseInertia(a, options.pivotA);
     this.raiseInertia(b, options.pivotB);
-    const c = new AmmoConstraint(a, b, joint);
-    a.constraints.add(c);
-    b.constraints.add(c);
-    this.joints.add(c);
-    return c;
+    const constraint = new AmmoConstraint(a, b, joint, damper);
+    a.constraints.add(constraint);
+    b.constraints.add(constraint);
+    this.joints.add(constraint);
+    if (damper) this.dampers.add(constraint);
+    return constraint;
   }
 
   remove(thing: RigidBody | Constraint): void {
@@ -327,6 +381,7 @@ export class AmmoWorld implements PhysicsWorld {
     for (let i = 1; i <= n; i++) {
       const f = i / n;
       for (const body of this.kinematic) this.moveKinematic(body, f);
+      for (const c of this.dampers) this.damp(c, h);
       this.world.stepSimulation(h, 0);
     }
     for (const body of this.kinematic) {
@@ -344,7 +399,7 @@ export class AmmoWorld implements PhysicsWorld {
     for (const b of [...this.bodies]) this.remove(b);
     this.disposed = true;
     // In reverse order of creation: the world before the solver, broadphase, dispatcher and configuration.
-    for (const obj of [this.q0, this.v0, this.t1, this.t0, this.world, this.solver, this.broadphase, this.dispatcher, this.config]) this.free(obj);
+    for (const obj of [this.q0, this.v1, this.v0, this.t1, this.t0, this.world, this.solver, this.broadphase, this.dispatcher, this.config]) this.free(obj);
   }
 
   /** @internal Throws when the world is disposed or the body was removed. */
@@ -367,6 +422,69 @@ export class AmmoWorld implements PhysicsWorld {
     body.body.clearForces();
   }
 
+  /** A body's centre (cm), orientation, and linear and angular velocity, read from the engine. */
+  private motion(body: AmmoBody): { x: V3; q: Q4; v: V3; w: V3 } {
+    const t = body.body.getWorldTransform();
+    const o = t.getOrigin();
+    const x: V3 = [o.x(), o.y(), o.z()];
+    const r = t.getRotation();
+    const q: Q4 = [r.x(), r.y(), r.z(), r.w()];
+    const lv = body.body.getLinearVelocity();
+    const v: V3 = [lv.x(), lv.y(), lv.z()];
+    const av = body.body.getAngularVelocity();
+    return { x, q, v, w: [av.x(), av.y(), av.z()] };
+  }
+
+  /** The joint's viscous damper for one sub-step of h seconds (impulses, limited so they never reverse the motion). */
+  private damp(c: AmmoConstraint, h: number): void {
+    const d = c.damper!;
+    const a = this.motion(c.bodyA);
+    const b = this.motion(c.bodyB);
+    const rA = qrot(a.q, d.pivotA);
+    const rB = qrot(b.q, d.pivotB);
+    const wA = cross(a.w, rA);
+    const wB = cross(b.w, rB);
+    const rel: V3 = [b.v[0] + wB[0] - a.v[0] - wA[0], b.v[1] + wB[1] - a.v[1] - wA[1], b.v[2] + wB[2] - a.v[2] - wA[2]];
+    const relW: V3 = [b.w[0] - a.w[0], b.w[1] - a.w[1], b.w[2] - a.w[2]];
+    const frame = qmul(a.q, d.rotationA);
+    const dynA = c.bodyA.kind === 'dynamic';
+    const dynB = c.bodyB.kind === 'dynamic';
+    // The most an impulse may take: the relative motion of the (reduced) mass and inertia, so a strong
+    // damper stops the joint's motion within a sub-step instead of reversing it.
+    const reduced = (x: number, y: number) => (dynA && dynB ? (x * y) / (x + y) : dynA ? x : y);
+    const mass = reduced(c.bodyA.mass, c.bodyB.mass);
+    const least = (body: AmmoBody) => Math.min(body.inertia.x, body.inertia.y, body.inertia.z);
+    const inertia = reduced(least(c.bodyA), least(c.bodyB));
+    const lin: V3 = [0, 0, 0];
+    const ang: V3 = [0, 0, 0];
+    for (let i = 0; i < 3; i++) {
+      const axis = qrot(frame, [i === 0 ? 1 : 0, i === 1 ? 1 : 0, i === 2 ? 1 : 0]);
+      const cl = d.c[i]!;
+      if (cl > 0) {
+        const j = -Math.min(cl * h, mass) * dot(rel, axis);
+        lin[0] += j * axis[0];
+        lin[1] += j * axis[1];
+        lin[2] += j * axis[2];
+      }
+      const ca = d.c[i + 3]!;
+      if (ca > 0) {
+        const j = -Math.min(ca * h, inertia) * dot(relW, axis);
+        ang[0] += j * axis[0];
+        ang[1] += j * axis[1];
+        ang[2] += j * axis[2];
+      }
+    }
+    const apply = (body: AmmoBody, sign: number, r: V3) => {
+      this.v0.setValue(sign * lin[0], sign * lin[1], sign * lin[2]);
+      this.v1.setValue(r[0], r[1], r[2]);
+      body.body.applyImpulse(this.v0, this.v1);
+      this.v0.setValue(sign * ang[0], sign * ang[1], sign * ang[2]);
+      body.body.applyTorqueImpulse(this.v0);
+    };
+    if (dynB) apply(c.bodyB, 1, rB);
+    if (dynA) apply(c.bodyA, -1, rA);
+  }
+
   /** The inertia floor for a dynamic body on a joint whose pivot sits `pivot` (mm) from its centre. */
   private raiseInertia(body: AmmoBody, pivot: Vec3): void {
     if (body.kind !== 'dynamic' || this.minInertiaRatio === 0) return;
@@ -376,7 +494,10 @@ export class AmmoWorld implements PhysicsWorld {
     const floor = this.minInertiaRatio * body.mass * lever * lever;
     const { x, y, z } = body.inertia;
     if (x >= floor && y >= floor && z >= floor) return;
-    this.v0.setValue(Math.max(x, floor), Math.max(y, floor), Math.max(z, floor));
+    body.inertia.x = Math.max(x, floor);
+    body.inertia.y = Math.max(y, floor);
+    body.inertia.z = Math.max(z, floor);
+    this.v0.setValue(body.inertia.x, body.inertia.y, body.inertia.z);
     body.body.setMassProps(body.mass, this.v0);
     body.body.updateInertiaTensor();
   }
@@ -442,6 +563,7 @@ export class AmmoWorld implements PhysicsWorld {
     c.bodyA.constraints.delete(c);
     c.bodyB.constraints.delete(c);
     this.joints.delete(c);
+    this.dampers.delete(c);
   }
 
   private own(body: RigidBody, name: string): AmmoBody {

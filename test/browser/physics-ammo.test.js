@@ -138,6 +138,81 @@ describe('ammo.js physics world', function () {
     }
   });
 
+  it('springs and dampers in physical units: period 2 pi sqrt(m/k) and damping ratio c / (2 sqrt(k m)), linear and angular', async () => {
+    const world = await createAmmoWorld({ wasmUrl: WASM_URL, gravity: { x: 0, y: 0, z: 0 } });
+    try {
+      /** Peaks of a sampled signal: the damped period and the damping ratio from the logarithmic decrement. */
+      const measure = (xs, dt) => {
+        const peaks = [];
+        for (let i = 1; i < xs.length - 1; i++) if (xs[i] > xs[i - 1] && xs[i] >= xs[i + 1] && xs[i] > 0) peaks.push([i * dt, xs[i]]);
+        const n = peaks.length - 1;
+        const delta = Math.log(peaks[0][1] / peaks[n][1]) / n;
+        return { peaks: peaks.length, period: (peaks[n][0] - peaks[0][0]) / n, measured: delta / Math.sqrt(4 * Math.PI ** 2 + delta ** 2) };
+      };
+      const m = 0.01; // kg
+      const r = 3; // mm
+      const results = [];
+      for (const zeta of [0, 0.1]) {
+        // linear: x free within +-10 mm on a 0.05 N/mm spring (50 N/m), released 3 mm out
+        const k = 0.05;
+        const c = (zeta * 2 * Math.sqrt(k * 1000 * m)) / 1000; // N s/mm
+        const anchor = world.addBody({ kind: 'kinematic', shape: { kind: 'sphere', radius: 1 }, position: { x: 0, y: 0, z: -300 } });
+        const bead = world.addBody({ kind: 'dynamic', mass: m, shape: { kind: 'sphere', radius: r }, position: { x: 0, y: 0, z: -300 } });
+        world.addConstraint({
+          bodyA: anchor, bodyB: bead, pivotA: { x: 0, y: 0, z: 0 }, pivotB: { x: 0, y: 0, z: 0 },
+          linearLower: { x: -10, y: 0, z: 0 }, linearUpper: { x: 10, y: 0, z: 0 },
+          stiffness: [k, 0, 0, 0, 0, 0], damping: [c, 0, 0, 0, 0, 0],
+        });
+        bead.setTransform({ x: 3, y: 0, z: -300 });
+        const xs = [];
+        for (let i = 0; i < 240; i++) {
+          world.step(STEP / 4);
+          xs.push(bead.position().x);
+        }
+        const w0 = Math.sqrt((k * 1000) / m);
+        results.push({ axis: 'linear', zeta, truth: (2 * Math.PI) / (w0 * Math.sqrt(1 - zeta ** 2)), ...measure(xs, STEP / 4) });
+        world.remove(anchor);
+        world.remove(bead);
+      }
+      for (const zeta of [0, 0.1]) {
+        // angular: a 3 mm, 10 g bead turning about z (within +-1 rad) on a 0.005 N mm/rad spring, released at 0.3 rad
+        const k = 0.005;
+        const inertia = 0.4 * m * (r / 1000) ** 2; // kg m^2
+        const c = zeta * 2 * Math.sqrt(k * 1e-3 * inertia) * 1e3; // N mm s/rad
+        const anchor = world.addBody({ kind: 'kinematic', shape: { kind: 'sphere', radius: 1 }, position: { x: 0, y: 0, z: -300 } });
+        const bead = world.addBody({ kind: 'dynamic', mass: m, shape: { kind: 'sphere', radius: r }, position: { x: 0, y: 0, z: -300 } });
+        world.addConstraint({
+          bodyA: anchor, bodyB: bead, pivotA: { x: 0, y: 0, z: 0 }, pivotB: { x: 0, y: 0, z: 0 },
+          angularLower: { x: 0, y: 0, z: -1 }, angularUpper: { x: 0, y: 0, z: 1 },
+          stiffness: [0, 0, 0, 0, 0, k], damping: [0, 0, 0, 0, 0, c],
+        });
+        bead.setTransform({ x: 0, y: 0, z: -300 }, [0, 0, Math.sin(0.15), Math.cos(0.15)]);
+        const angles = [];
+        for (let i = 0; i < 150; i++) {
+          world.step(STEP);
+          const q = bead.quaternion();
+          angles.push(2 * Math.atan2(q[2], q[3]));
+        }
+        const w0 = Math.sqrt((k * 1e-3) / inertia);
+        results.push({ axis: 'angular', zeta, truth: (2 * Math.PI) / (w0 * Math.sqrt(1 - zeta ** 2)), ...measure(angles, STEP) });
+        world.remove(anchor);
+        world.remove(bead);
+      }
+      for (const e of results) {
+        console.log(`${e.axis} spring, damping ratio ${e.zeta}: period ${(e.period * 1000).toFixed(1)} ms (truth ${(e.truth * 1000).toFixed(1)}), ` +
+          `damping ratio measured ${e.measured.toFixed(4)} over ${e.peaks} peaks`);
+        assert(e.peaks >= 3, `${e.axis}: ${e.peaks} peaks`);
+        assertBetween(e.period, e.truth * 0.98, e.truth * 1.02, `${e.axis} period`);
+      }
+      const [l0, l1, a0, a1] = results;
+      assert(l0.measured < 0.005 && a0.measured < 0.005, `undamped springs keep their energy (measured ratios ${l0.measured}, ${a0.measured})`);
+      assertBetween(l1.measured, 0.09, 0.11, 'linear damping ratio (0.1)');
+      assertBetween(a1.measured, 0.09, 0.11, 'angular damping ratio (0.1)');
+    } finally {
+      world.dispose();
+    }
+  });
+
   it('frees every engine object it created, and 50 worlds created and disposed do not grow the heap', async () => {
     const ammo = await loadAmmo({ wasmUrl: WASM_URL });
     const build = (world) => {
