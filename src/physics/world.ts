@@ -83,8 +83,10 @@ export interface SpringConstraintOptions {
    */
   stiffness?: readonly number[];
   /**
-   * The engine's spring damping per axis (ammo.js: Bullet's btGeneric6DofSpringConstraint factor, default
-   * 1; smaller damps more). For a physical damping use the bodies' linearDamping / angularDamping.
+   * Viscous dampers per axis on the joint's relative motion, linear x y z (N s/mm) then angular x y z
+   * (N mm s/rad); 0 or absent: none. For a damping ratio zeta on a spring k (these units): linear
+   * c = 2 zeta sqrt(k m / 1000) with m in kg; angular c = 2 zeta sqrt(k I / 1000) with I, the inertia about
+   * the axis, in kg mm^2.
    */
   damping?: readonly number[];
 }
