@@ -49,7 +49,9 @@ describe('ammo.js physics world', function () {
   this.timeout(120_000);
 
   it('swings a 40 mm pendulum released at 20 degrees with the period 2 pi sqrt(L/g) (within 5 %)', async () => {
+    const t0 = performance.now();
     const world = await createAmmoWorld({ wasmUrl: WASM_URL });
+    console.log(`first world (engine chunk imported, wasm fetched and instantiated): ${(performance.now() - t0).toFixed(0)} ms`);
     try {
       const { pivot, bob } = pendulum(world, 20);
       const p0 = pivot.position();
