@@ -22,10 +22,10 @@ export class SegmentationTask {
       outputConfidenceMasks: true,
       outputCategoryMask: false,
     }));
-    // The selfie model's one label is "selfie"; a multi-class model (e.g. DeepLab's) names "person".
-    const labels = segmenter.getLabels().map((l) => l.toLowerCase());
-    const person = labels.findIndex((l) => l === 'person' || l === 'selfie');
-    return new SegmentationTask(segmenter, modelUrl, person >= 0 ? person : labels.length > 1 ? labels.length - 1 : 0);
+    // The selfie model's one label is "selfie" (mask 0); a multi-class model that names "person" (e.g.
+    // DeepLab's) gives that class's mask.
+    const person = segmenter.getLabels().findIndex((l) => /^(person|selfie)$/i.test(l));
+    return new SegmentationTask(segmenter, modelUrl, Math.max(0, person));
   }
 
   run(frame: FramePixels, timestamp: number): SegmentationMask | null {
