@@ -239,6 +239,8 @@ export class AmmoWorld implements PhysicsWorld {
     if (!Number.isFinite(ratio) || ratio < 0) throw invalid(`minInertiaRatio must be a number >= 0 (got ${ratio})`);
     this.minInertiaRatio = ratio;
     this.maxSubSteps = options.maxSubSteps === undefined ? 20 : Math.max(1, Math.floor(positive(options.maxSubSteps, 'maxSubSteps')));
+    const iterations = options.solverIterations === undefined ? 30 : Math.max(1, Math.round(positive(options.solverIterations, 'solverIterations')));
+    const gravity = finite(options.gravity ?? { x: 0, y: -9810, z: 0 }, 'gravity');
     const A = ammo;
     this.config = this.track(new A.btDefaultCollisionConfiguration());
     this.dispatcher = this.track(new A.btCollisionDispatcher(this.config));
@@ -250,9 +252,8 @@ export class AmmoWorld implements PhysicsWorld {
     this.v0 = this.track(new A.btVector3(0, 0, 0));
     this.v1 = this.track(new A.btVector3(0, 0, 0));
     this.q0 = this.track(new A.btQuaternion(0, 0, 0, 1));
-    const iterations = options.solverIterations === undefined ? 30 : Math.max(1, Math.round(positive(options.solverIterations, 'solverIterations')));
     this.world.getSolverInfo().set_m_numIterations(iterations);
-    this.setGravity(options.gravity ?? { x: 0, y: -9810, z: 0 });
+    this.setGravity(gravity);
   }
 
   /** Counts of the engine objects this world created and freed. */
@@ -311,42 +312,54 @@ export class AmmoWorld implements PhysicsWorld {
     const a = this.own(options.bodyA, 'bodyA');
     const b = this.own(options.bodyB, 'bodyB');
     if (a === b) throw invalid('a constraint needs two different bodies');
-    this.setPose(this.t0, finite(options.pivotA, 'pivotA'), unitQuaternion(options.rotationA, 'rotationA'));
-    this.setPose(this.t1, finite(options.pivotB, 'pivotB'), unitQuaternion(options.rotationB, 'rotationB'));
-    const joint = this.track(new A.btGeneric6DofSpringConstraint(a.body, b.body, this.t0, this.t1, true));
+    // Everything is checked before the engine allocates anything (a throw leaks nothing).
+    const pivotA = finite(options.pivotA, 'pivotA');
+    const pivotB = finite(options.pivotB, 'pivotB');
+    const rotationA = unitQuaternion(options.rotationA, 'rotationA');
+    const rotationB = unitQuaternion(options.rotationB, 'rotationB');
     const zero = { x: 0, y: 0, z: 0 };
-    const lin = (v: Vec3) => (this.v0.setValue(v.x * UNITS_PER_MM, v.y * UNITS_PER_MM, v.z * UNITS_PER_MM), this.v0);
-    const ang = (v: Vec3) => (this.v0.setValue(v.x, v.y, v.z), this.v0);
-    joint.setLinearLowerLimit(lin(finite(options.linearLower ?? zero, 'linearLower')));
-    joint.setLinearUpperLimit(lin(finite(options.linearUpper ?? zero, 'linearUpper')));
-    joint.setAngularLowerLimit(ang(finite(options.angularLower ?? zero, 'angularLower')));
-    joint.setAngularUpperLimit(ang(finite(options.angularUpper ?? zero, 'angularUpper')));
-    let springs = false;
+    const linearLower = finite(options.linearLower ?? zero, 'linearLower');
+    const linearUpper = finite(options.linearUpper ?? zero, 'linearUpper');
+    const angularLower = finite(options.angularLower ?? zero, 'angularLower');
+    const angularUpper = finite(options.angularUpper ?? zero, 'angularUpper');
+    const k: number[] = [];
     const c: number[] = [];
     for (let i = 0; i < 6; i++) {
-      const d = options.damping?.[i] ?? 0;
-      if (!Number.isFinite(d) || d < 0) throw invalid(`damping[${i}] must be a number >= 0 (got ${d})`);
-      c.push(d * (i < 3 ? LINEAR_DAMPING_TO_ENGINE : ANGULAR_DAMPING_TO_ENGINE));
-      const k = options.stiffness?.[i] ?? 0;
-      if (!Number.isFinite(k) || k < 0) throw invalid(`stiffness[${i}] must be a number >= 0 (got ${k})`);
-      if (k === 0) continue;
-      springs = true;
+      const ki = options.stiffness?.[i] ?? 0;
+      if (!Number.isFinite(ki) || ki < 0) throw invalid(`stiffness[${i}] must be a number >= 0 (got ${ki})`);
+      k.push(ki * (i < 3 ? LINEAR_RATE_TO_ENGINE : ANGULAR_RATE_TO_ENGINE));
+      const di = options.damping?.[i] ?? 0;
+      if (!Number.isFinite(di) || di < 0) throw invalid(`damping[${i}] must be a number >= 0 (got ${di})`);
+      c.push(di * (i < 3 ? LINEAR_DAMPING_TO_ENGINE : ANGULAR_DAMPING_TO_ENGINE));
+    }
+
+    this.setPose(this.t0, pivotA, rotationA);
+    this.setPose(this.t1, pivotB, rotationB);
+    const joint = this.track(new A.btGeneric6DofSpringConstraint(a.body, b.body, this.t0, this.t1, true));
+    const lin = (v: Vec3) => (this.v0.setValue(v.x * UNITS_PER_MM, v.y * UNITS_PER_MM, v.z * UNITS_PER_MM), this.v0);
+    const ang = (v: Vec3) => (this.v0.setValue(v.x, v.y, v.z), this.v0);
+    joint.setLinearLowerLimit(lin(linearLower));
+    joint.setLinearUpperLimit(lin(linearUpper));
+    joint.setAngularLowerLimit(ang(angularLower));
+    joint.setAngularUpperLimit(ang(angularUpper));
+    for (let i = 0; i < 6; i++) {
+      if (k[i] === 0) continue;
       joint.enableSpring(i, true);
-      joint.setStiffness(i, k * (i < 3 ? LINEAR_RATE_TO_ENGINE : ANGULAR_RATE_TO_ENGINE));
+      joint.setStiffness(i, k[i]!);
       joint.setDamping(i, UNDAMPED_SPRING);
     }
     const damper: Damper | null = c.some((x) => x > 0)
       ? {
           c,
-          pivotA: [options.pivotA.x * UNITS_PER_MM, options.pivotA.y * UNITS_PER_MM, options.pivotA.z * UNITS_PER_MM],
-          pivotB: [options.pivotB.x * UNITS_PER_MM, options.pivotB.y * UNITS_PER_MM, options.pivotB.z * UNITS_PER_MM],
-          rotationA: unitQuaternion(options.rotationA, 'rotationA'),
+          pivotA: [pivotA.x * UNITS_PER_MM, pivotA.y * UNITS_PER_MM, pivotA.z * UNITS_PER_MM],
+          pivotB: [pivotB.x * UNITS_PER_MM, pivotB.y * UNITS_PER_MM, pivotB.z * UNITS_PER_MM],
+          rotationA,
         }
       : null;
     this.world.addConstraint(joint, true);
-    if (springs) joint.setEquilibriumPoint();
-    this.raiseInertia(a, options.pivotA);
-    this.raiseInertia(b, options.pivotB);
+    if (k.some((x) => x > 0)) joint.setEquilibriumPoint();
+    this.raiseInertia(a, pivotA);
+    this.raiseInertia(b, pivotB);
     const constraint = new AmmoConstraint(a, b, joint, damper);
     a.constraints.add(constraint);
     b.constraints.add(constraint);

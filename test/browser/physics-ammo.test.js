@@ -231,6 +231,20 @@ describe('ammo.js physics world', function () {
     const before = world.stats();
     assert(before.created > 0 && before.live === before.created - before.destroyed, JSON.stringify(before));
     assert(before.bodies === 12 && before.constraints === 5, JSON.stringify(before));
+    // invalid arguments throw invalid-argument before the engine allocates anything
+    const codeOf = (fn) => {
+      try {
+        fn();
+      } catch (e) {
+        return e.code;
+      }
+      return null;
+    };
+    const badJoint = { bodyA: parts[2].pivot, bodyB: parts[2].bob, pivotA: { x: 0, y: 0, z: 0 }, pivotB: { x: 0, y: 0, z: 0 }, stiffness: [0, 0, 0, -1, 0, 0] };
+    assert(codeOf(() => world.addConstraint(badJoint)) === 'invalid-argument', 'a negative stiffness is refused');
+    assert(codeOf(() => world.addBody({ kind: 'dynamic', shape: { kind: 'sphere', radius: 1 }, position: { x: 0, y: 0, z: 0 } })) === 'invalid-argument', 'a dynamic body needs a mass');
+    assert(codeOf(() => world.addBody({ kind: 'dynamic', mass: 1, shape: { kind: 'box', halfExtents: { x: 1, y: 0, z: 1 } }, position: { x: 0, y: 0, z: 0 } })) === 'invalid-argument', 'a flat box is refused');
+    assert(world.stats().created === before.created, `refused calls allocated ${world.stats().created - before.created} engine objects`);
     // removing a pendulum's bob frees its body, motion state, shape and the joint on it
     world.remove(parts[0].bob);
     const afterRemove = world.stats();
