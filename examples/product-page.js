@@ -1,6 +1,12 @@
 // Product page: mounts the product in <tryon-viewer>, shows the live fit, and falls back to sample photos
 // when there is no camera. Uses only the SDK's public element API and events.
-import { findProduct, formatPrice, presentMedia, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
+import { registerItemType } from 'truesize-tryon';
+import { findProduct, formatPrice, headRange, presentMedia, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
+
+// Headbands are not built into the SDK: a third-party plugin (plugins/headband/headband.js) handles them,
+// loaded only when a headband is mounted. product.html's import map points 'truesize-tryon' (and the
+// plugin's 'truesize-tryon/plugin') at /dist, the same modules /dist/define.js uses.
+registerItemType('headband', () => import('./plugins/headband/headband.js').then((m) => m.default));
 
 const $ = (id) => document.getElementById(id);
 // Sample media that is installed (files only a mirror provides may be absent: see presentMedia).
@@ -17,6 +23,50 @@ const INTRINSICS_NAMES = {
 
 const mm = (v, digits = 0) => (Number.isFinite(v) ? `${v.toFixed(digits)} mm` : '–');
 const pct = (v) => `${(v * 100).toFixed(1)} %`;
+
+// What the page shows per item type: the size table's columns, the selected size's facts, the fit panel.
+const KINDS = {
+  glasses: {
+    setup() {},
+    cells: (p, s) => [sizeCode(s), `${s.frameWidth} mm`, `${s.lensHeight} mm`],
+    facts: (p, s) => [
+      ['Selected', `${s.label} (${sizeCode(s)})`],
+      ['Lens width', `${s.lensWidth} mm`],
+      ['Bridge', `${s.bridgeWidth} mm`],
+      ['Temple length', `${s.templeLength} mm`],
+      ['Frame width', `${s.frameWidth} mm`],
+    ],
+    showSize(p, s) {
+      $('fit-frame').textContent = `${s.frameWidth} mm`;
+    },
+  },
+  headband: {
+    setup(p) {
+      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
+      if (crumb) Object.assign(crumb, { textContent: 'Headbands', href: './index.html#headbands' });
+      $('size-table').querySelector('caption').textContent = 'Head circumferences each size fits, and the band';
+      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Head circumference</th><th scope="col">Band (width × thickness)</th></tr>';
+      $('prompt').querySelector('p').textContent = 'Use your camera to see this headband on your head, life-size. Or start with one of our sample photos.';
+      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
+      const hide = (id) => { $(id).hidden = true; $(id).previousElementSibling.hidden = true; };
+      label('fit-face', 'Temple breadth');
+      label('fit-frame', 'Band breadth (inside)');
+      hide('fit-pd');
+      hide('fit-diff');
+      $('fit-note').textContent = 'Temple breadth is measured across your forehead at the temples, facing the camera. The band is elastic: it is drawn at the middle of its size\'s head circumferences, so a size that is too small sits into the forehead and one too large stands off it.';
+    },
+    cells: (p, s) => [headRange(s), `${p.band?.width ?? 40} × ${p.band?.thickness ?? 4} mm`],
+    facts: (p, s) => [
+      ['Selected', `${s.label} (${headRange(s)})`],
+      ['Head circumference', `${s.headCircumference.min}-${s.headCircumference.max} mm`],
+      ['Band width', `${p.band?.width ?? 40} mm`],
+      ['Band thickness', `${p.band?.thickness ?? 4} mm`],
+    ],
+    showSize() {
+      $('fit-frame').textContent = '–';
+    },
+  },
+};
 // Errors that calibrate() / measureCardScale() reject with; shown next to their button, not in the session box.
 const FLOW_ERRORS = new Set(['calibration-timeout', 'calibration-degenerate', 'scale-failed', 'invalid-argument', 'asset-load-failed', 'camera-unavailable']);
 const TILTS = [['left', '◀ left'], ['up', '▲ away'], ['down', '▼ towards'], ['right', 'right ▶']];
@@ -42,7 +92,9 @@ function init(p) {
   document.title = `Try on ${p.name} · TrueSize Optics`;
   $('crumb').textContent = p.name;
   $('product-name').textContent = p.name;
-  $('product-colour').textContent = `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  $('product-colour').textContent = p.type === 'headband' ? `headband · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  const kind = KINDS[p.type] ?? KINDS.glasses;
+  kind.setup(p);
   $('product-price').textContent = formatPrice(p.price);
   $('product-description').textContent = p.description;
   if (p.credit) {
@@ -63,7 +115,7 @@ function init(p) {
   for (const s of p.sizes) {
     const tr = document.createElement('tr');
     tr.dataset.size = s.id;
-    tr.innerHTML = `<th scope="row"></th><td>${sizeCode(s)}</td><td>${s.frameWidth} mm</td><td>${s.lensHeight} mm</td>`;
+    tr.innerHTML = `<th scope="row"></th>${kind.cells(p, s).map((c) => `<td>${c}</td>`).join('')}`;
     tr.querySelector('th').textContent = s.label;
     tbody.append(tr);
   }
@@ -72,17 +124,10 @@ function init(p) {
     const s = p.sizes.find((x) => x.id === id) ?? p.sizes[0];
     for (const tr of tbody.rows) tr.setAttribute('aria-current', String(tr.dataset.size === s.id));
     $('selected-facts').innerHTML = '';
-    const facts = [
-      ['Selected', `${s.label} (${sizeCode(s)})`],
-      ['Lens width', `${s.lensWidth} mm`],
-      ['Bridge', `${s.bridgeWidth} mm`],
-      ['Temple length', `${s.templeLength} mm`],
-      ['Frame width', `${s.frameWidth} mm`],
-    ];
-    for (const [k, v] of facts) {
+    for (const [k, v] of kind.facts(p, s)) {
       $('selected-facts').append(Object.assign(document.createElement('dt'), { textContent: k }), Object.assign(document.createElement('dd'), { textContent: v }));
     }
-    $('fit-frame').textContent = `${s.frameWidth} mm`;
+    kind.showSize(p, s);
   }
   showSize(selected);
 
@@ -109,6 +154,7 @@ function init(p) {
   }
   let lastFitPaint = 0;
   viewer.addEventListener('tryon-fit', (e) => {
+    if (p.type === 'headband') return showHeadbandFit(e.detail);
     const f = smooth(e.detail);
     const now = performance.now();
     if (now - lastFitPaint < 200) return; // a readable rate; the event comes every frame
@@ -125,6 +171,21 @@ function init(p) {
     hint.textContent = f.advice ?? '';
     hint.className = f.fit === 'narrow' ? 'fit-hint narrow' : f.fit === 'wide' ? 'fit-hint wide' : 'fit-hint';
   });
+
+  // The headband plugin's fit report (plugins/headband/README.md): the temples' breadth measured on the
+  // face and the band's own inner breadth; no verdict (a head circumference cannot be seen by the camera).
+  function showHeadbandFit(f) {
+    const now = performance.now();
+    if (now - lastFitPaint < 200) return;
+    lastFitPaint = now;
+    const m = f.measures;
+    const u = f.uncertainty?.templeBreadth;
+    $('fit-face').textContent = Number.isFinite(u) ? `${mm(m.templeBreadth)} ± ${Math.max(1, Math.round(u))} mm` : mm(m.templeBreadth);
+    $('fit-frame').textContent = mm(m.bandBreadth);
+    $('fit-scale').textContent = SCALE_NAMES[f.scaleSource] ?? String(f.scaleSource);
+    $('fit-hint').textContent = 'Elastic: a size fits the head circumferences in the table. Measure round your head above the eyebrows to choose.';
+    $('fit-hint').className = 'fit-hint';
+  }
 
   // ---- session state ---------------------------------------------------------------------------------
   viewer.addEventListener('tryon-tracking-change', (e) => {

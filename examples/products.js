@@ -77,11 +77,49 @@ export const products = [
       source: 'https://github.com/KhronosGroup/glTF-Sample-Assets/tree/main/Models/SunglassesKhronos',
     },
   },
+  // A type that is not built into the SDK: the example plugin in plugins/headband/ (a third party's code,
+  // registered with registerItemType in product-page.js). Sizes are the head circumferences each fits, mm.
+  {
+    type: 'headband',
+    id: 'stride-headband',
+    name: 'Stride',
+    units: 'mm',
+    price: 19,
+    colourName: 'Navy knit',
+    description:
+      'A wide ribbed sports headband in soft elastic knit. Three sizes by head circumference, worn just above the eyebrows. ' +
+      'Tried on by an example third-party plugin (examples/plugins/headband), not by the SDK itself.',
+    band: { width: 45, thickness: 4, color: '#22426e' },
+    fit: { aboveBrows: 6 },
+    sizes: [
+      { id: 's', label: 'S', headCircumference: { min: 540, max: 550 } },
+      { id: 'm', label: 'M', headCircumference: { min: 560, max: 570 } },
+      { id: 'l', label: 'L', headCircumference: { min: 580, max: 590 } },
+    ],
+    defaultSize: 'm',
+  },
+  {
+    type: 'headband',
+    id: 'loop-headband',
+    name: 'Loop',
+    units: 'mm',
+    price: 12,
+    colourName: 'Coral',
+    description: 'A slim elastic band for the hairline. Two sizes by head circumference.',
+    band: { width: 18, thickness: 3, color: '#d9583b' },
+    fit: { aboveBrows: 22, tilt: 8 },
+    sizes: [
+      { id: 's-m', label: 'S/M', headCircumference: { min: 530, max: 560 } },
+      { id: 'm-l', label: 'M/L', headCircumference: { min: 560, max: 590 } },
+    ],
+    defaultSize: 's-m',
+  },
 ];
 
-/** Accessory types the SDK will support; only glasses can be tried on today. */
+/** Accessory types the SDK will support; glasses (built in) and headbands (a plugin) can be tried on today. */
 export const categories = [
   { id: 'glasses', name: 'Glasses', available: true, blurb: 'Optical frames and sunglasses, shown at their real width on your face.' },
+  { id: 'headbands', name: 'Headbands', available: true, blurb: 'Elastic headbands sized by head circumference, drawn at the size you pick.' },
   { id: 'hats', name: 'Hats', available: false, blurb: 'Caps and hats sized to your head circumference.' },
   { id: 'earrings', name: 'Earrings', available: false, blurb: 'Studs and drops at their true length, with natural swing.' },
   { id: 'rings', name: 'Rings', available: false, blurb: 'Rings on your own hand, with your ring size measured.' },
@@ -130,4 +168,11 @@ export function formatPrice(value) {
 /** "52-18-140", the way opticians print a size. */
 export function sizeCode(s) {
   return `${s.lensWidth}-${s.bridgeWidth}-${s.templeLength}`;
+}
+
+const cm = (mm) => (mm / 10).toFixed(mm % 10 ? 1 : 0);
+
+/** "54-55 cm": the head circumferences a headband size fits. */
+export function headRange(s) {
+  return `${cm(s.headCircumference.min)}-${cm(s.headCircumference.max)} cm`;
 }

@@ -1,5 +1,5 @@
 // The shop front: product cards per accessory type, from products.js.
-import { categories, formatPrice, products, sizeCode } from './products.js';
+import { categories, formatPrice, headRange, products, sizeCode } from './products.js';
 import { frameSvg } from './frame-art.js';
 
 const el = (tag, props = {}, ...children) => {
@@ -25,6 +25,50 @@ function productCard(p) {
   const card = el('li', { className: 'card' }, art, body);
   card.setAttribute('aria-labelledby', `t-${p.id}`);
   if (p.model) card.append(el('span', { className: 'badge' }, '3D model'));
+  return card;
+}
+
+/**
+ * A headband seen from the front and a little above, to scale (1 SVG unit = 1 mm): an elliptic ring of
+ * the size's circumference, the breadth / length of a head (0.78, as the plugin draws it) and the band's width.
+ */
+function headbandSvg(p, size, { title } = {}) {
+  const c = (size.headCircumference.min + size.headCircumference.max) / 2;
+  const k = 0.78;
+  const h = ((1 - k) / (1 + k)) ** 2;
+  const b = c / (Math.PI * (1 + k) * (1 + (3 * h) / (10 + Math.sqrt(4 - 3 * h))));
+  const a = k * b;
+  const w = p.band?.width ?? 40;
+  const ry = b * 0.28; // the ellipse seen from slightly above
+  const W = 200, H = w + 2 * ry + 8;
+  const cx = W / 2, top = 4 + ry, colour = p.band?.color ?? '#2f6db5';
+  const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+  svg.setAttribute('viewBox', `0 0 ${W} ${H.toFixed(1)}`);
+  svg.setAttribute('role', 'img');
+  svg.innerHTML = `<title></title>
+    <path d="M ${cx - a} ${top} A ${a} ${ry} 0 0 1 ${cx + a} ${top} V ${top + w} A ${a} ${ry} 0 0 0 ${cx - a} ${top + w} Z" fill="${colour}" opacity="0.55"/>
+    <path d="M ${cx - a} ${top} A ${a} ${ry} 0 0 0 ${cx + a} ${top} V ${top + w} A ${a} ${ry} 0 0 1 ${cx - a} ${top + w} Z" fill="${colour}"/>`;
+  svg.querySelector('title').textContent = title ?? `${p.name} headband`;
+  return svg;
+}
+
+function headbandCard(p) {
+  const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
+  const art = el('div', { className: 'art' }, headbandSvg(p, def, { title: `${p.name} headband, size ${def.label}` }));
+  const href = `./product.html?id=${encodeURIComponent(p.id)}`;
+  const sizes = el('ul', { className: 'sizes', ariaLabel: 'Sizes' },
+    ...p.sizes.map((s) => el('li', { title: `Head circumference ${headRange(s)}` }, `${s.label} · ${headRange(s)}`)));
+  const body = el('div', { className: 'body' },
+    el('div', { className: 'title' }, el('h3', { id: `t-${p.id}` }, p.name), el('span', { className: 'price' }, formatPrice(p.price))),
+    el('p', { className: 'meta' }, `headband · ${p.colourName}`),
+    el('p', { className: 'meta' }, `Band ${p.band?.width ?? 40} mm wide`),
+    sizes,
+    el('div', { className: 'actions' },
+      el('a', { className: 'button', href, ariaLabel: `Try on ${p.name}` }, 'Try on')),
+  );
+  const card = el('li', { className: 'card' }, art, body);
+  card.setAttribute('aria-labelledby', `t-${p.id}`);
+  card.append(el('span', { className: 'badge' }, 'Plugin'));
   return card;
 }
 
@@ -55,6 +99,7 @@ function soonCard(c) {
 }
 
 document.getElementById('glasses-grid').append(...products.filter((p) => p.type === 'glasses').map(productCard));
+document.getElementById('headband-grid').append(...products.filter((p) => p.type === 'headband').map(headbandCard));
 document.getElementById('soon-grid').append(...categories.filter((c) => !c.available).map(soonCard));
 
 // The hero: one frame in its three sizes, drawn on a common scale.
