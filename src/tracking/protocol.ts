@@ -84,7 +84,7 @@ export interface HandCrop {
 /**
  * The person mask of a frame: confidence 0-255, 255 = person (the selfie model's confidence of the
  * person class), row-major, one byte a pixel. At the frame's resolution when its long side is at most
- * 512 px, else downsampled (bilinear) so that the long side is 512: mask pixel (i, j) is the confidence at
+ * 512 px, else downsampled so that the long side is 512: mask pixel (i, j) is the confidence at
  * frame pixel ((i + 0.5) * frameWidth / width - 0.5, (j + 0.5) * frameHeight / height - 0.5). A 640x480
  * camera frame gives 512x384 (197 KB, transferred, not copied).
  */

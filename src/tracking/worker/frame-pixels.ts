@@ -11,6 +11,7 @@ let canvas: OffscreenCanvas | null = null;
 let context: OffscreenCanvasRenderingContext2D | null = null;
 let eyeContext: OffscreenCanvasRenderingContext2D | null = null;
 let mirrorBuffer: ImageData | null = null;
+let smallContext: OffscreenCanvasRenderingContext2D | null = null;
 
 export class FramePixels {
   /** What the tasks run on: the bitmap, or its pixels once read (and light-normalised when that applied). */
@@ -45,6 +46,28 @@ export class FramePixels {
     const dst = new Uint32Array(mirrorBuffer.data.buffer, mirrorBuffer.data.byteOffset, width * height);
     for (let y = 0, row = 0; y < height; y++, row += width) for (let x = 0; x < width; x++) dst[row + x] = src[row + width - 1 - x]!;
     return mirrorBuffer;
+  }
+
+  /**
+   * The frame (as the tasks see it: light-normalised when that applied) scaled to width x height, with
+   * pixel centres mapped onto pixel centres (drawImage's resampling), into a reused canvas.
+   */
+  scaled(width: number, height: number): ImageData {
+    if (!smallContext) smallContext = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
+    const c = smallContext!.canvas;
+    if (c.width !== width || c.height !== height) {
+      c.width = width;
+      c.height = height;
+    }
+    let from: ImageBitmap | OffscreenCanvas = this.bitmap;
+    if (this.source instanceof ImageData) {
+      // The pixels were read (and maybe normalised): put them back on the frame canvas to draw from.
+      context!.putImageData(this.source, 0, 0);
+      from = canvas!;
+    }
+    smallContext!.imageSmoothingQuality = 'medium';
+    smallContext!.drawImage(from, 0, 0, width, height);
+    return smallContext!.getImageData(0, 0, width, height);
   }
 
   /**

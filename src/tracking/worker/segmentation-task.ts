@@ -3,8 +3,9 @@
  * confidence mask only (no category mask). The model has one class, "selfie": its confidence mask is the
  * person's confidence, 1 on the person and 0 on the background (its category mask would read the other
  * way round: 0 = person, 255 = background). The mask comes back as bytes with 255 = person, at the
- * frame's resolution when its long side is at most 512 px, else bilinearly downsampled so that it is 512
- * (the `SegmentationMask` of ../protocol.ts), in a fresh buffer the dispatcher transfers to the page.
+ * frame's resolution when its long side is at most 512 px, else at the size that brings the long side to
+ * 512 (a larger frame is scaled down before it is segmented; the `SegmentationMask` of ../protocol.ts),
+ * in a fresh buffer the dispatcher transfers to the page.
  */
 import { ImageSegmenter, type MPMask } from '@mediapipe/tasks-vision';
 import type { SegmentationMask } from '../protocol.js';
@@ -30,11 +31,14 @@ export class SegmentationTask {
 
   run(frame: FramePixels, timestamp: number): SegmentationMask | null {
     let mask: SegmentationMask | null = null;
+    // A frame larger than the mask is segmented at the mask's size (the model sees 256 x 256 anyway):
+    // MediaPipe then makes the mask at that size instead of at the frame's (1280x720: ~9 ms instead of ~25).
+    const size = maskSize(frame.width, frame.height);
+    const input = size.width === frame.width && size.height === frame.height ? frame.source : frame.scaled(size.width, size.height);
     // The masks live only during the callback; the bytes are made (and owned by us) inside it.
-    this.segmenter.segmentForVideo(frame.source, timestamp, (result) => {
+    this.segmenter.segmentForVideo(input, timestamp, (result) => {
       const m: MPMask | undefined = result.confidenceMasks?.[this.personIndex];
       if (!m) return;
-      const size = maskSize(frame.width, frame.height);
       mask = { ...size, data: maskToBytes(m.getAsFloat32Array(), m.width, m.height, size.width, size.height) };
     });
     return mask;
