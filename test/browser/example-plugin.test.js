@@ -278,6 +278,19 @@ describe('example plugin: a third-party headband registered with registerItemTyp
       }
       assert(error?.code === 'invalid-spec' && error.path === 'sizes[0].headCircumference', `missing circumference: ${error?.path}`);
 
+      // One number instead of a range (docs/plugins.md's example), and not both.
+      const plugin = (await import('/examples/plugins/headband/headband.js')).default;
+      const one = plugin.validate({ type: 'headband', id: 'band-1', sizes: [{ id: 'm', circumference: 570 }] });
+      assert(one.sizes[0].headCircumference.min === 570 && one.sizes[0].headCircumference.max === 570, JSON.stringify(one.sizes[0]));
+      assert(plugin.sizes(one)[0].description.startsWith('head 57 cm'), plugin.sizes(one)[0].description);
+      error = null;
+      try {
+        plugin.validate({ type: 'headband', id: 'b', sizes: [{ id: 'm', circumference: 570, headCircumference: { min: 560, max: 570 } }] });
+      } catch (e) {
+        error = e;
+      }
+      assert(error?.code === 'invalid-spec' && error.path === 'sizes[0].circumference', `both: ${error?.path}`);
+
       const warned = waitForEvent(viewer, 'tryon-warning', (e) => e.detail.path === 'band.colour', 60000);
       await viewer.mount(spec({ band: { width: 40, thickness: 4, colour: '#00ff00' } }));
       const w = (await warned).detail;

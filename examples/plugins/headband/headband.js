@@ -42,6 +42,7 @@ export const HEAD_CIRCUMFERENCE_RANGE = { min: 440, max: 680 };
  * {
  *   type: 'headband', id, name?, units?: 'mm', defaultSize?,
  *   sizes: [{ id, label?, headCircumference: { min, max } }],   // the heads the size fits, mm
+ *          (or { id, label?, circumference }: one head size, mm)
  *   band?: { width = 40, thickness = 4, color = '#2f6db5' },    // mm; width is the band's height on the head
  *   fit?:  { aboveBrows = 8, tilt = 0 },                         // mm above the eyebrows; degrees, + lowers the back
  * }
@@ -71,15 +72,27 @@ function parseHeadband(spec) {
   };
   const parsedSizes = sizes.map((s, i) => {
     const path = join('sizes', i);
-    if (s.headCircumference === undefined) invalid(join(path, 'headCircumference'), 'is required: { "min": ..., "max": ... }, the head circumferences the size fits, in millimetres');
     const hcPath = join(path, 'headCircumference');
-    const hc = object(s.headCircumference, hcPath);
-    const min = positive(hc, 'min', hcPath);
-    const max = positive(hc, 'max', hcPath);
+    let min, max, minPath, maxPath;
+    if (s.circumference !== undefined) {
+      // One number: a band made for one head size (min = max).
+      if (s.headCircumference !== undefined) invalid(join(path, 'circumference'), 'give either circumference (one head size) or headCircumference ({ "min", "max" }), not both');
+      min = max = positive(s, 'circumference', path);
+      minPath = maxPath = join(path, 'circumference');
+    } else {
+      if (s.headCircumference === undefined) {
+        invalid(hcPath, 'is required: { "min": ..., "max": ... }, the head circumferences the size fits, in millimetres (or "circumference": one number)');
+      }
+      const hc = object(s.headCircumference, hcPath);
+      min = positive(hc, 'min', hcPath);
+      max = positive(hc, 'max', hcPath);
+      minPath = join(hcPath, 'min');
+      maxPath = join(hcPath, 'max');
+    }
     const { min: lo, max: hi } = HEAD_CIRCUMFERENCE_RANGE;
-    if (min < lo || min > hi) invalid(join(hcPath, 'min'), `${min} mm is not a head circumference (${lo}-${hi} mm); sizes are in millimetres`);
-    if (max < lo || max > hi) invalid(join(hcPath, 'max'), `${max} mm is not a head circumference (${lo}-${hi} mm); sizes are in millimetres`);
-    if (max < min) invalid(join(hcPath, 'max'), `${max} mm is less than min (${min} mm)`);
+    if (min < lo || min > hi) invalid(minPath, `${min} mm is not a head circumference (${lo}-${hi} mm); sizes are in millimetres`);
+    if (max < lo || max > hi) invalid(maxPath, `${max} mm is not a head circumference (${lo}-${hi} mm); sizes are in millimetres`);
+    if (max < min) invalid(maxPath, `${max} mm is less than min (${min} mm)`);
     return { id: String(s.id), label: s.label === undefined ? String(s.id) : string(s, 'label', path), headCircumference: { min, max } };
   });
   return { ...base, type: /** @type {const} */ ('headband'), sizes: parsedSizes, band, fit };
@@ -446,7 +459,7 @@ const headband = {
     return product.sizes.map((s) => ({
       id: s.id,
       label: s.label,
-      description: `head ${cm(s.headCircumference.min)}-${cm(s.headCircumference.max)} cm · ${product.band.width} mm band`,
+      description: `head ${cm(s.headCircumference.min)}${s.headCircumference.max > s.headCircumference.min ? `-${cm(s.headCircumference.max)}` : ''} cm · ${product.band.width} mm band`,
     }));
   },
   create(product) {
