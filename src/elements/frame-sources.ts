@@ -1,6 +1,6 @@
 /** Frame sources over DOM media elements: the live camera, a video file, a still image. */
 import { TryOnError } from '../core/errors.js';
-import type { FrameSource } from '../core/session.js';
+import type { FrameSource } from '../session/session.js';
 
 /** How many frames of a still image are tracked: enough for the filters and the scale median to settle. */
 const STILL_FRAMES = 15;

@@ -26,6 +26,7 @@ button[data-recommended] { border-color: var(--tryon-picker-recommended, #1a7f37
  *
  * @tag tryon-size-picker
  * @attr for - id of the <tryon-viewer> to control.
+ * @attr product - id of the mounted product whose sizes it shows, when the viewer has several (default: the first mounted).
  * @csspart list - The list of sizes.
  * @csspart option - Each size button.
  * @csspart selected - The selected size's button.
@@ -39,7 +40,7 @@ button[data-recommended] { border-color: var(--tryon-picker-recommended, #1a7f37
  */
 export class TryOnSizePicker extends ElementBase {
   static get observedAttributes(): string[] {
-    return ['for'];
+    return ['for', 'product'];
   }
 
   /** Text of the recommended size's label (set before the advice arrives, or any time). */
@@ -48,13 +49,17 @@ export class TryOnSizePicker extends ElementBase {
   private viewer: TryOnViewer | null = null;
   private readonly list: HTMLUListElement;
   private readonly onChange = (e: Event) => {
+    const detail = (e as CustomEvent<{ from: string | null; productId: string }>).detail;
+    if (!this.follows(detail?.productId)) return;
     // A new product (first mount): the previous product's recommendation no longer applies.
-    if ((e as CustomEvent<{ from: string | null }>).detail?.from === null) this.recommendedId = null;
+    if (detail?.from === null) this.recommendedId = null;
     this.renderOptions();
   };
   private recommendedId: string | null = null;
   private readonly onFit = (e: Event) => {
-    const id = (e as CustomEvent<{ recommendedSize?: string }>).detail?.recommendedSize ?? null;
+    const detail = (e as CustomEvent<{ recommendedSize?: string; productId: string }>).detail;
+    if (!this.follows(detail?.productId)) return;
+    const id = detail?.recommendedSize ?? null;
     if (id !== this.recommendedId) {
       this.recommendedId = id;
       this.renderOptions();
@@ -71,6 +76,13 @@ export class TryOnSizePicker extends ElementBase {
   /** The viewer to control; defaults to the element whose id is the `for` attribute. */
   get for(): string | null { return this.getAttribute('for'); }
   set for(v: string | null) { v === null ? this.removeAttribute('for') : this.setAttribute('for', v); }
+
+  /**
+   * The id of the mounted product whose sizes it shows, when the viewer has several (`mount(spec, { add:
+   * true })`); without it, the first mounted product.
+   */
+  get product(): string | null { return this.getAttribute('product'); }
+  set product(v: string | null) { v === null ? this.removeAttribute('product') : this.setAttribute('product', v); }
 
   get target(): TryOnViewer | null { return this.viewer; }
   set target(viewer: TryOnViewer | null) { this.attach(viewer); }
@@ -91,11 +103,17 @@ export class TryOnSizePicker extends ElementBase {
     if (this.isConnected) this.attach(this.for ? (document.getElementById(this.for) as TryOnViewer | null) : null);
   }
 
+  /** Whether an event about `productId` concerns the product shown (the first one without `product`). */
+  private follows(productId: string | undefined): boolean {
+    const wanted = this.product ?? this.viewer?.product?.id;
+    return productId === undefined || wanted === undefined || productId === wanted;
+  }
+
   private attach(viewer: TryOnViewer | null): void {
     this.viewer?.removeEventListener('tryon-size-change', this.onChange);
     this.viewer?.removeEventListener('tryon-fit', this.onFit);
     this.viewer = viewer;
-    this.recommendedId = viewer?.fitReport?.recommendedSize ?? null;
+    this.recommendedId = viewer?.fitReportOf(this.product ?? undefined)?.recommendedSize ?? null;
     viewer?.addEventListener('tryon-size-change', this.onChange);
     viewer?.addEventListener('tryon-fit', this.onFit);
     this.renderOptions();
@@ -105,10 +123,12 @@ export class TryOnSizePicker extends ElementBase {
     const viewer = this.viewer;
     this.list.replaceChildren();
     if (!viewer) return;
-    for (const option of viewer.sizes) {
+    const product = this.product ?? undefined;
+    const current = viewer.sizeOf(product);
+    for (const option of viewer.sizesOf(product)) {
       const li = document.createElement('li');
       const button = document.createElement('button');
-      const selected = option.id === viewer.size;
+      const selected = option.id === current;
       button.type = 'button';
       button.part.add('option');
       if (selected) button.part.add('selected');
@@ -129,7 +149,7 @@ export class TryOnSizePicker extends ElementBase {
         button.append(label);
       }
       button.addEventListener('click', () => {
-        viewer.setSize(option.id).catch(() => undefined);
+        viewer.setSize(option.id, product).catch(() => undefined);
       });
       li.append(button);
       this.list.append(li);

@@ -10,7 +10,7 @@
  */
 import type { TryOnEventMap, TryOnFitDetail, TrackingState } from '../core/events.js';
 import type { FrameState, IntrinsicsSource } from '../core/frame-state.js';
-import type { Session } from '../core/session.js';
+import type { MountOptions, Session } from '../session/session.js';
 import type { ProductBase, SizeOption } from '../items/contract.js';
 import type { ObjectFit } from '../math/projection.js';
 import type { Intrinsics } from '../math/types.js';
@@ -40,6 +40,7 @@ const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
  * @attr fit - cover (default) or contain: how the image fills the element.
  * @attr worker-url - URL of tracking-worker.js (default: beside the SDK module).
  * @attr light-normalization - auto (default), on or off.
+ * @attr hand-occlusion - on (default) or off: the shopper's hands hide the items they cover (a face item then has one hand tracked too, which costs the hand landmarker's time per frame).
  * @attr storage - Calibration storage: auto (default), indexeddb, localstorage or memory.
  * @attr status - Reflected: idle, starting, running, camera-denied, camera-unavailable, error.
  * @attr tracking - Reflected: idle, searching, tracking, lost.
@@ -102,6 +103,8 @@ export class TryOnViewer extends ElementBase {
   declare fit: ObjectFit;
   /** 'auto' (default: brighten dim frames before tracking), 'on' or 'off'. */
   declare lightNormalization: LightNormalization;
+  /** 'on' (default: the shopper's hands hide the items they cover) or 'off'. */
+  declare handOcclusion: 'on' | 'off';
   /** Lifecycle: idle, starting, running, camera-denied, camera-unavailable, error (reflected). */
   declare readonly status: ViewerStatus;
   /** Face tracking: idle, searching, tracking, lost (reflected). */
@@ -137,14 +140,22 @@ export class TryOnViewer extends ElementBase {
   get activeIntrinsics(): Intrinsics | null { return this.ctx.calibration.activeIntrinsics; }
   /** The stored calibration profile for the current camera, if any. */
   get calibration(): CalibrationProfile | null { return this.ctx.calibration.calibration; }
-  /** The mounted product as validated (null when none). */
+  /** The (first) mounted product as validated (null when none). */
   get product(): ProductBase | null { return this.ctx.products.product; }
-  /** Sizes of the mounted product, in display order. */
-  get sizes(): SizeOption[] { return this.ctx.products.sizes; }
-  /** The selected size id. */
-  get size(): string | null { return this.ctx.products.size; }
-  /** The latest fit measurements (also sent as `tryon-fit`). */
-  get fitReport(): TryOnFitDetail | null { return this.ctx.products.fitReport; }
+  /** Every mounted product, in mounting order (several with `mount(spec, { add: true })`). */
+  get products(): ProductBase[] { return this.ctx.products.products; }
+  /** Sizes of the (first) mounted product, in display order. */
+  get sizes(): SizeOption[] { return this.ctx.products.sizes(); }
+  /** The (first) mounted product's selected size id. */
+  get size(): string | null { return this.ctx.products.size(); }
+  /** The latest fit measurements of the (first) mounted product (also sent as `tryon-fit`). */
+  get fitReport(): TryOnFitDetail | null { return this.ctx.products.fitReport(); }
+  /** Sizes of a mounted product by id (the first product without an id). */
+  sizesOf(productId?: string): SizeOption[] { return this.ctx.products.sizes(productId); }
+  /** The selected size of a mounted product by id (null when it is not mounted). */
+  sizeOf(productId?: string): string | null { return this.ctx.products.size(productId); }
+  /** The latest fit report of a mounted product by id. */
+  fitReportOf(productId?: string): TryOnFitDetail | null { return this.ctx.products.fitReport(productId); }
   /** The last frame state the item saw (read-only; for integrations and debugging). */
   get frameState(): FrameState | null { return this.session?.lastFrame ?? null; }
   /** Advanced: the three.js scene, camera and renderer, for integrators adding their own objects (mm, camera frame). */
@@ -159,6 +170,7 @@ export class TryOnViewer extends ElementBase {
       if (!stage) return; // no WebGL: the error overlay says so
       // The session draws into the stage that the layout controller created and owns.
       this.session = createViewerSession(this.ctx, stage);
+      this.ctx.products.syncOptions(this.session);
     }
     layout.hostConnected();
     this.session.start();
@@ -185,17 +197,18 @@ export class TryOnViewer extends ElementBase {
   // ---- public API ----------------------------------------------------------------------------------
 
   /**
-   * Shows a product. Resolves once its meshes are built and tracking runs; rejects with a TryOnError
-   * (`invalid-spec` with the JSON path, `asset-load-failed`, `aborted`) and keeps the previous product.
-   * Starts the camera unless `src` is set.
+   * Shows a product, in place of the mounted ones, or beside them with `{ add: true }` (glasses and
+   * earrings, a ring and a watch; a product id already mounted is replaced). Resolves once its meshes are
+   * built and tracking runs; rejects with a TryOnError (`invalid-spec` with the JSON path,
+   * `asset-load-failed`, `aborted`) and keeps what was mounted. Starts the camera unless `src` is set.
    */
-  mount(productSpec: unknown): Promise<void> { return this.ctx.products.mount(productSpec); }
+  mount(productSpec: unknown, options?: MountOptions): Promise<void> { return this.ctx.products.mount(productSpec, options); }
 
-  /** Switches the mounted product to another size; emits `tryon-size-change`. */
-  setSize(sizeId: string): Promise<void> { return this.ctx.products.setSize(sizeId); }
+  /** Switches a mounted product (the first one without `productId`) to another size; emits `tryon-size-change`. */
+  setSize(sizeId: string, productId?: string): Promise<void> { return this.ctx.products.setSize(sizeId, productId); }
 
-  /** Removes the product (the camera keeps running). */
-  unmount(): void { this.ctx.products.unmount(); }
+  /** Removes one product by id, or every product (the camera keeps running). */
+  unmount(productId?: string): void { this.ctx.products.unmount(productId); }
 
   /** Starts the camera (or the `src` media) without mounting a product. */
   start(): Promise<void> { return this.ctx.source.start(); }

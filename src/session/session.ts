@@ -58,7 +58,10 @@ export interface SessionHooks {
   onFrame?(frame: FrameState, result: TrackerResult): void;
   /** A product spec was accepted with fields it ignores (one call per field). */
   onWarning?(warning: SpecWarning, productId: string): void;
-  /** Creates a physics world for an item that asks for one (the engine loads on first call). */
+  /**
+   * Creates a physics world for an item that asks for one (the viewer passes its asset base); by default
+   * ammo.js with its wasm from the official location.
+   */
   createPhysicsWorld?(): Promise<PhysicsWorld>;
 }
 
@@ -110,9 +113,8 @@ export class Session {
       root: scene.root,
       occluders: scene.occluders,
       loadGltf: (url, signal) => this.loadGltf(url, signal),
-      createPhysicsWorld: () => hooks.createPhysicsWorld
-        ? hooks.createPhysicsWorld()
-        : Promise.reject(new TryOnError('asset-load-failed', 'No physics engine is configured for this session.')),
+      // The engine (ammo.js) downloads only here, when an item asks for physics.
+      createPhysicsWorld: () => hooks.createPhysicsWorld?.() ?? import('../physics/load.js').then((m) => m.createAmmoWorld()),
       // Loaded with the first item only: the face-surface occluder's triangles and the lighting environment.
       prepare: () => Promise.all([this.headOccluder.loadFaceSurface(), scene.useEnvironment()]).then(() => {}),
       onWarning: (w, id) => hooks.onWarning?.(w, id),

@@ -72,7 +72,7 @@ class FakeTracker implements Tracker {
     const hands = what.hands
       ? Array.from({ length: this.hands }, (_, i) => ({ ...fakeHand(150 + i * 300, 380), handedness: i ? 'Left' as const : 'Right' as const, score: 0.95 }))
       : [];
-    return { type: 'result', id: this.tracked, timestamp, width: sequence.width, height: sequence.height, faces, hands, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
+    return { type: 'result', id: this.tracked, timestamp, width: sequence.width, height: sequence.height, faces, hands, poses: [], taskMs: {}, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
   }
   dispose(): void {}
 }
@@ -126,6 +126,7 @@ function makeSession(clock: FakeClock, tracker: FakeTracker, events: { tracking:
     onError: (e) => events.errors.push(e),
     intrinsicsFor: (w, h) => ({ intrinsics: priorIntrinsics(w, h), source: 'prior' }),
     scale: () => ({ irisDiameterMm: 11.7, info: { source: 'iris', expectedError: 0.045 } }),
+    createPhysicsWorld: () => Promise.reject(Object.assign(new Error('no engine in Node'), { code: 'asset-load-failed' })),
   };
   const session = new Session(scene, () => ({ workerUrl: 'w.js', wasmBase: '/wasm', faceModelUrl: 'face.task', handModelUrl: 'hand.task', segmentationModelUrl: 'selfie.tflite' }), hooks, {
     clock, trackerFactory: () => tracker,

@@ -56,6 +56,8 @@ export const VIEWER_ATTRIBUTES = {
   facing: { kind: 'option', type: 'enum', property: 'facing', default: 'user', parse: oneOf<'user' | 'environment'>(['user', 'environment'], 'user'), owner: 'source' },
   fit: { kind: 'option', type: 'enum', property: 'fit', default: 'cover', parse: oneOf<ObjectFit>(['cover', 'contain'], 'cover'), owner: 'layout' },
   'worker-url': { kind: 'option', type: 'string', property: null, default: null, parse: text, owner: 'products' },
+  // Whether the shopper's hands hide the items they cover (a face item then has one hand tracked too).
+  'hand-occlusion': { kind: 'option', type: 'enum', property: 'handOcclusion', default: 'on', parse: oneOf<'on' | 'off'>(['on', 'off'], 'on'), owner: 'products' },
   'light-normalization': { kind: 'option', type: 'enum', property: 'lightNormalization', default: 'auto', parse: oneOf<LightNormalization>(['auto', 'on', 'off'], 'auto'), owner: 'products' },
   // Handed to the profile store as written (it reports an unknown backend).
   storage: { kind: 'option', type: 'enum', property: null, default: 'auto', parse: (raw: string) => raw as StorageBackendOption, owner: 'calibration' },

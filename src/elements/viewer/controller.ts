@@ -14,7 +14,7 @@
 import { assetUrls } from '../../core/assets.js';
 import { TryOnError } from '../../core/errors.js';
 import type { TryOnEventDetail, TryOnEventName } from '../../core/events.js';
-import { Session } from '../../core/session.js';
+import { Session } from '../../session/session.js';
 import type { Stage } from '../../render/stage.js';
 import { readAttribute, reflectState } from './attributes.js';
 import { CalibrationController } from './calibration-controller.js';
@@ -89,6 +89,8 @@ export function createViewerSession(ctx: ViewerContext, stage: Stage): Session {
       source.frameTracked(frame);
     },
     onWarning: (warning, productId) => products.specWarning(warning, productId),
+    // ammo.js downloads only when an item asks for physics, its wasm from the asset base.
+    createPhysicsWorld: () => import('../../physics/load.js').then((m) => m.createAmmoWorld({ assetBase: readAttribute(host, 'asset-base'), pageUrl: document.baseURI })),
   });
 }
 
@@ -100,6 +102,8 @@ function trackerOptions(host: HTMLElement) {
     wasmBase: urls.wasmBase,
     faceModelUrl: urls.faceModel,
     handModelUrl: urls.handModel,
+    segmentationModelUrl: urls.segmentationModelUrl,
+    poseModelUrl: urls.poseModelUrl,
     lightNormalization: readAttribute(host, 'light-normalization'),
   };
 }

@@ -2,54 +2,72 @@
  * The mounted product, through the session: mount() / setSize() / unmount() as thin delegations to it,
  * the `mount-failed` state and its overlay, the latest fit report, and the product events
  * (`tryon-size-change`, `tryon-fit`, `tryon-warning`), and restarting the trackers when their options
- * change. Several items will come through the session.
+ * change. Several products can be mounted at once (`mount(spec, { add: true })`), each with its own size.
  */
 import { resolveProductAsset } from '../../core/assets.js';
 import { toTryOnError, type TryOnError } from '../../core/errors.js';
 import type { TryOnFitDetail, TryOnWarningDetail } from '../../core/events.js';
 import type { ProductBase, SizeOption } from '../../items/contract.js';
 import type { SpecWarning } from '../../items/spec-validation.js';
-import { reflectState } from './attributes.js';
+import type { MountOptions, Session } from '../../session/session.js';
+import { readAttribute, reflectState } from './attributes.js';
 import type { ViewerContext } from './controller.js';
 
 /** Warnings already written to the console (each once per page, however many viewers or mounts). */
 const warnedOnce = new Set<string>();
 
 export class ProductController {
-  private lastFit: TryOnFitDetail | null = null;
+  /** The latest fit report of each mounted product. */
+  private readonly fits = new Map<string, TryOnFitDetail>();
 
   constructor(private readonly ctx: ViewerContext) {}
 
-  /** asset-base, worker-url or light-normalization changed: a mounted product's trackers restart with them. */
+  /** asset-base, worker-url, light-normalization or hand-occlusion changed: the trackers follow. */
   hostAttributeChanged(): void {
     const session = this.ctx.session;
-    if (session?.product) void session.ensureTrackers([]).catch((e: unknown) => this.ctx.emitError(toTryOnError(e, 'asset-load-failed', 'Could not restart tracking')));
+    if (!session) return;
+    this.syncOptions(session);
+    if (session.product) void session.ensureTrackers([]).catch((e: unknown) => this.ctx.emitError(toTryOnError(e, 'asset-load-failed', 'Could not restart tracking')));
+    this.ctx.source.refresh();
   }
 
+  /** Options the session takes from attributes (at its creation and when they change). */
+  syncOptions(session: Session): void {
+    session.setHandOcclusion(readAttribute(this.ctx.host, 'hand-occlusion') !== 'off');
+  }
+
+  /** The first mounted product (the one `setSize(id)` and the size picker address by default). */
   get product(): ProductBase | null {
     return this.ctx.session?.product ?? null;
   }
 
-  get sizes(): SizeOption[] {
-    return this.ctx.session?.sizes ?? [];
+  /** Every mounted product, in mounting order. */
+  get products(): ProductBase[] {
+    return (this.ctx.session?.mounted ?? []).map((m) => m.product);
   }
 
-  get size(): string | null {
-    return this.ctx.session?.sizeId ?? null;
+  sizes(productId?: string): SizeOption[] {
+    return this.ctx.session?.sizesOf(productId) ?? [];
   }
 
-  get fitReport(): TryOnFitDetail | null {
-    return this.lastFit ? { ...this.lastFit } : null;
+  size(productId?: string): string | null {
+    return this.ctx.session?.item(productId)?.sizeId ?? null;
   }
 
-  async mount(productSpec: unknown): Promise<void> {
+  fitReport(productId?: string): TryOnFitDetail | null {
+    const id = productId ?? this.product?.id;
+    const fit = id === undefined ? null : this.fits.get(id);
+    return fit ? { ...fit, measures: { ...fit.measures } } : null;
+  }
+
+  async mount(productSpec: unknown, options: MountOptions = {}): Promise<void> {
     const { ctx } = this;
     const session = ctx.requireSession();
-    const previous = session.sizeId;
-    const hadProduct = session.product;
+    const before = new Map((session.mounted ?? []).map((m) => [m.product.id, m.sizeId]));
+    let item;
     try {
       ctx.source.startIfIdle();
-      await session.mount(productSpec, (p) => resolveProductAsset(p, document.baseURI));
+      item = await session.mount(productSpec, (p) => resolveProductAsset(p, document.baseURI), options);
     } catch (error) {
       const e = toTryOnError(error, 'invalid-spec', 'Could not mount the product');
       // Nothing left to try on (no previous product kept): say so on the viewer itself, so a page whose
@@ -58,16 +76,18 @@ export class ProductController {
       ctx.emitError(e);
       throw e;
     }
+    for (const id of [...this.fits.keys()]) if (!session.item(id)) this.fits.delete(id);
+    this.fits.delete(item.product.id);
     this.showMountError(null);
     ctx.source.refresh();
-    const product = session.product!;
-    ctx.emit('tryon-size-change', { productId: product.id, from: hadProduct && hadProduct.id === product.id ? previous : null, to: session.sizeId! });
+    ctx.emit('tryon-size-change', { productId: item.product.id, from: before.get(item.product.id) ?? null, to: item.sizeId });
   }
 
-  async setSize(sizeId: string): Promise<void> {
+  async setSize(sizeId: string, productId?: string): Promise<void> {
     const session = this.ctx.requireSession();
     try {
-      const change = await session.setSize(sizeId);
+      const change = await session.setSize(sizeId, productId);
+      this.fits.delete(change.productId);
       this.ctx.source.refresh();
       this.ctx.emit('tryon-size-change', change);
     } catch (error) {
@@ -77,14 +97,15 @@ export class ProductController {
     }
   }
 
-  unmount(): void {
-    this.ctx.session?.unmount();
-    this.lastFit = null;
+  unmount(productId?: string): void {
+    this.ctx.session?.unmount(productId);
+    if (productId === undefined) this.fits.clear();
+    else this.fits.delete(productId);
   }
 
-  /** The session's smoothed fit measurements (at most four times a second). */
+  /** The session's smoothed fit measurements (at most four times a second per product). */
   fitMeasured(detail: TryOnFitDetail): void {
-    this.lastFit = detail;
+    this.fits.set(detail.productId, detail);
     this.ctx.emit('tryon-fit', detail);
   }
 
