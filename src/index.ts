@@ -15,7 +15,7 @@ export { OneEuroFilter } from './math/one-euro.js';
 export type { OneEuroOptions } from './math/one-euro.js';
 export type * from './items/contract.js';
 export { registerItemType, registeredItemTypes, loadItemPlugin } from './items/registry.js';
-export { poseToMatrix } from './items/pose.js';
+export { poseToMatrix } from './render/pose-matrix.js';
 export * as specValidation from './items/spec-validation.js';
 export { canonicalFace, FACE, DEFAULT_IRIS_DIAMETER_MM } from './tracking/canonical-face.js';
 export { createProfileStore, cameraKey, toIntrinsics } from './storage/index.js';

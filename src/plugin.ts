@@ -16,7 +16,7 @@ export { TryOnError, isTryOnError } from './core/errors.js';
 export type { TryOnErrorCode } from './core/errors.js';
 
 // Pose and camera helpers: metric poses (OpenCV camera frame) to scene matrices, rotations, projection.
-export { poseToMatrix, pointToScene } from './items/pose.js';
+export { poseToMatrix, pointToScene } from './render/pose-matrix.js';
 export { applyMat3, axisAngle, identity3, mat3FromQuaternion, mulMat3, quaternionFromMat3, rodrigues, rotationFromRows, transpose3 } from './math/rotation.js';
 export type { Mat3 } from './math/rotation.js';
 export { backProject, projectPoint } from './math/camera.js';

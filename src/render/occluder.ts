@@ -14,7 +14,7 @@
 import { BufferAttribute, BufferGeometry, Group, Matrix4, Mesh, SphereGeometry } from 'three';
 import { createOccluderMaterial } from './occluder-material.js';
 import type { Pose } from '../math/types.js';
-import { poseToMatrix } from '../items/pose.js';
+import { poseToMatrix } from './pose-matrix.js';
 import { canonicalFace } from '../tracking/canonical-face.js';
 
 /** Ellipsoid in canonical-face millimetres (x to the subject's left, y up, z out of the face). */
