@@ -2,6 +2,7 @@
 import type { TryOnErrorCode } from './errors.js';
 import type { IntrinsicsSource, ScaleSource } from './frame-state.js';
 import type { FitReport } from './fit.js';
+import type { Intrinsics } from '../math/types.js';
 
 export type TrackingState = 'idle' | 'searching' | 'tracking' | 'lost';
 
@@ -78,15 +79,10 @@ export interface TryOnFitDetail extends FitReport {
   scaleSource: ScaleSource;
 }
 
-export interface TryOnCalibrationChangeDetail {
+/** The intrinsics in force (fx, fy, cx, cy in pixels of a width x height image) and their sources. */
+export interface TryOnCalibrationChangeDetail extends Omit<Intrinsics, 'k1' | 'k2'> {
   /** Where the intrinsics in force come from now. */
   intrinsicsSource: IntrinsicsSource;
-  fx: number;
-  fy: number;
-  cx: number;
-  cy: number;
-  width: number;
-  height: number;
   /** One-sigma uncertainty of fx in pixels, when calibrated. */
   fxStd?: number;
   /** fxStd / fx, when calibrated. */

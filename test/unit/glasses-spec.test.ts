@@ -132,8 +132,8 @@ describe('loadItemPlugin', () => {
   it('the built-in glasses plugin loads lazily and validates its spec', async () => {
     const plugin = await loadItemPlugin('glasses');
     expect(plugin.type).toBe('glasses');
-    expect(plugin.trackers).toEqual(['face']);
     const product = plugin.validate(spec());
+    expect(plugin.needs(product)).toEqual({ face: true });
     expect(plugin.sizes(product).map((s) => s.id)).toEqual(['52', '55']);
     expect(plugin.sizes(product)[0]!.description).toContain('52-18-140');
     expect(() => plugin.validate(spec({ units: 'cm' }))).toThrow(TryOnError);
