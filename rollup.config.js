@@ -24,6 +24,20 @@ const external = (id) => id === 'three' || id.startsWith('three/');
 // ammo.js (the physics engine, loaded only for items with physics) is an Emscripten UMD script: commonjs turns
 // it into a module with a default export (its node-only branch's fs/path requires stay unresolved, never run).
 const ammo = () => commonjs({ include: /node_modules\/ammojs-typed\//, ignore: ['fs', 'path', 'crypto'] });
+// The one-file builds inline every dynamic import, which would put the physics engine (about 52 KB gzip of
+// ammo.js glue) into every page that pastes the script. Instead their physics loader imports dist/physics.js
+// (an ES module beside the script, like the workers) at run time, only when an item asks for physics.
+const physicsBesideScript = () => ({
+  name: 'physics-beside-script',
+  resolveId(id, importer) {
+    if (importer && /physics\/load\.js$/.test(id)) return '\0physics-beside-script';
+    return null;
+  },
+  load(id) {
+    if (id !== '\0physics-beside-script') return null;
+    return "export const createAmmoWorld = (options) => import(/* @vite-ignore */ new URL('./physics.js', import.meta.url).href).then((m) => m.createAmmoWorld(options));";
+  },
+});
 
 export default [
   {
@@ -59,14 +73,14 @@ export default [
   },
   {
     input: 'src/standalone.ts',
-    plugins: [resolve(), ammo(), ts(), minify()],
+    plugins: [physicsBesideScript(), resolve(), ts(), minify()],
     output: { file: 'dist/truesize-tryon.standalone.js', format: 'es', inlineDynamicImports: true, sourcemap: true },
   },
   {
     // Classic script: no import/export/import.meta in the output. Rollup rewrites import.meta.url (the
     // workers' base) to document.currentScript.src, read once when the script runs (src/standalone-classic.ts).
     input: 'src/standalone-classic.ts',
-    plugins: [resolve(), ammo(), ts(), terser({ ecma: 2022, compress: { passes: 2 } })],
+    plugins: [physicsBesideScript(), resolve(), ts(), terser({ ecma: 2022, compress: { passes: 2 } })],
     output: { file: 'dist/truesize-tryon.classic.js', format: 'iife', name: 'TrueSizeTryOn', inlineDynamicImports: true, sourcemap: true },
   },
 ];
