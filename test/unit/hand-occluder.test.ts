@@ -10,7 +10,7 @@ import { HAND_JOINT_RADII_MM, HandOccluder, TIP_PULL_BACK, boneRadius, pushInFro
 import { HAND_BONES, HAND_PALM, HAND_TIPS } from '../../src/tracking/hand/landmarks.js';
 import { HandTracker } from '../../src/tracking/hand/hand-tracks.js';
 import { priorIntrinsics } from '../../src/math/camera.js';
-import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, toMm, toPixels } from '../fixtures/hand-synthetic.js';
+import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, toMm, toPixels } from '../synthetic/hand-synthetic.js';
 
 function handState(t: Vec3, factor = 1, w: [number, number, number] = [0.2, 0.3, 0.1], id = 1): HandState {
   const joints = placeHand(OPEN_HAND_MM, axisAngleMatrix(...w), t, factor);

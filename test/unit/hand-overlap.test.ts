@@ -2,7 +2,7 @@
 import { readFileSync } from 'node:fs';
 import { convexHull, handOverlapsFace, hullDistance } from '../../src/tracking/hand/hand-overlap.js';
 import type { Vec2 } from '../../src/math/types.js';
-import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand } from '../fixtures/hand-synthetic.js';
+import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand } from '../synthetic/hand-synthetic.js';
 
 const square: Vec2[] = [{ x: 0, y: 0 }, { x: 10, y: 0 }, { x: 10, y: 10 }, { x: 0, y: 10 }, { x: 5, y: 5 }, { x: 2, y: 7 }];
 

@@ -9,7 +9,7 @@ import { HAND_PALM } from '../../src/tracking/hand/landmarks.js';
 import type { Vec3 } from '../../src/math/types.js';
 import {
   K_720, MEDIAPIPE_VIEWS, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, rng, rotationAngleDeg, toMm, toPixels,
-} from '../fixtures/hand-synthetic.js';
+} from '../synthetic/hand-synthetic.js';
 
 const dist = (a: Vec3, b: Vec3) => Math.hypot(a.x - b.x, a.y - b.y, a.z - b.z);
 

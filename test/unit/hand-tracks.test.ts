@@ -5,7 +5,7 @@
 import { HAND_SCALE_PRIOR, HandTracker, assign, type RawHand } from '../../src/tracking/hand/hand-tracks.js';
 import { solveHandPose } from '../../src/tracking/hand/hand-pose.js';
 import type { Vec3 } from '../../src/math/types.js';
-import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, rng } from '../fixtures/hand-synthetic.js';
+import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, rng } from '../synthetic/hand-synthetic.js';
 
 const LEFT_SHAPE: Vec3[] = OPEN_HAND_MM.map((p) => ({ x: -p.x, y: p.y, z: p.z }));
 
