@@ -9,6 +9,7 @@ import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
+import { settle } from './helpers/viewer.js';
 import { mjpegFrames } from './helpers/real-clips.js';
 
 const CLIP = '/assets/media/video/face_thumbsup_dim_640x480_30fps.mjpeg';
@@ -20,18 +21,6 @@ const spec = {
   sizes: [{ id: '140', lensWidth: 54, bridgeWidth: 18, templeLength: 145, frameWidth: 140, lensHeight: 40 }],
 };
 
-async function settle(viewer) {
-  const t0 = performance.now();
-  let last = null;
-  let stable = 0;
-  while (performance.now() - t0 < 60000) {
-    await new Promise((r) => setTimeout(r, 250));
-    const s = viewer.frameState;
-    if (s && s.face && s.hands.length && s.time !== last) { last = s.time; stable = 0; } else if (s && s.face && s.hands.length) stable++;
-    if (stable >= 6) return;
-  }
-  throw new Error(`tracking did not settle (face ${!!viewer.frameState?.face}, hands ${viewer.frameState?.hands.length})`);
-}
 
 function pixels(viewer, hideHand) {
   const stage = viewer.stage;
@@ -95,7 +84,7 @@ describe('a hand in front of the face hides the glasses where it covers them', f
     viewer.src = url;
     await viewer.mount(spec);
     await ready;
-    await settle(viewer);
+    await settle(viewer, { ready: (s) => !!s.face && s.hands.length > 0 });
     const canvas = viewer.shadowRoot.querySelector('canvas');
     const s = canvas.width / W;
     // The hand region in canvas pixels: the outline of MediaPipe's hand landmarks.

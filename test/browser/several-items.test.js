@@ -7,6 +7,7 @@ import '/dist/define.js';
 import { registerItemType } from 'truesize-tryon';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
+import { settle } from './helpers/viewer.js';
 
 registerItemType('headband', () => import('/examples/plugins/headband/headband.js').then((m) => m.default));
 
@@ -24,18 +25,6 @@ const band = {
   sizes: [{ id: 's', circumference: 545 }, { id: 'l', circumference: 585 }],
 };
 
-async function settle(viewer) {
-  const t0 = performance.now();
-  let last = null;
-  let stable = 0;
-  while (performance.now() - t0 < 60000) {
-    await new Promise((r) => setTimeout(r, 250));
-    const s = viewer.frameState;
-    if (s && s.face && s.time !== last) { last = s.time; stable = 0; } else if (s && s.face) stable++;
-    if (stable >= 6) return;
-  }
-  throw new Error('tracking did not settle');
-}
 
 /** Drawn pixels (alpha > 64) of the stage with the named root children hidden. */
 function drawn(viewer, hide = []) {
