@@ -22,6 +22,10 @@ export type { Mat3 } from './math/rotation.js';
 export { backProject, projectPoint } from './math/camera.js';
 // The canonical face (MediaPipe's average face, mm) and its named landmarks, for face anchors.
 export { canonicalFace, FACE } from './tracking/canonical-face.js';
+// Head anchors (hat line, ear lobes, crown...) of the generic head model aligned to the canonical face:
+// data only, no mesh download (docs/head-model.md).
+export { HEAD_ANCHOR_NAMES, hatLine, hatLineLocal, headAnchor, headAnchorLocal, headPointToCamera, headSize } from './render/head-anchors.js';
+export type { HatLine, HeadAnchorName, HeadPlacement } from './render/head-anchors.js';
 // MediaPipe's hand landmark indices.
 export { HAND } from './tracking/hand/landmarks.js';
 
