@@ -1,6 +1,6 @@
 // Models and wasm are downloaded once per viewer: starting calibration adds the hand landmarker to the
-// running tracking worker (no restart, no second download), and dropping it after calibration (a new
-// mount) does not start another worker either. The viewer's worker is a thin wrapper around the real
+// running tracking worker (no restart, no second download), dropping it after calibration (a new mount)
+// does not start another worker either, and taking it back for hand occlusion fetches nothing again. The viewer's worker is a thin wrapper around the real
 // dist/tracking-worker.js that reports every fetch and importScripts (worker requests are not in the
 // page's resource timeline); the camera is the runner's fake camera (a face and a hand).
 import '/dist/define.js';
@@ -31,6 +31,8 @@ describe('model and wasm downloads', function () {
     const viewer = document.createElement('tryon-viewer');
     viewer.setAttribute('asset-base', '/assets/');
     viewer.setAttribute('storage', 'memory');
+    // Glasses alone need only the face (with hand occlusion on, the default, they also track one hand).
+    viewer.setAttribute('hand-occlusion', 'off');
     viewer.setAttribute('worker-url', new URL(`./helpers/counting-tracking-worker.js?channel=${channelName}`, import.meta.url).href);
     viewer.style.width = '480px';
     viewer.style.height = '360px';
@@ -56,9 +58,12 @@ describe('model and wasm downloads', function () {
       assertEqual(outcome?.code, 'aborted', 'calibration ends as aborted');
       assert(requests.some((r) => r.url === hand), 'hand model fetched for calibration');
 
-      // dropping hands (a remount after calibration) keeps the same worker
+      // dropping hands (a remount after calibration) keeps the same worker, and hand occlusion turned on
+      // takes the hand landmarker back without a second download
       await viewer.mount({ ...GLASSES, id: 'g2' });
       await new Promise((r) => setTimeout(r, 1000));
+      viewer.removeAttribute('hand-occlusion');
+      await until(() => viewer.frameState && viewer.frameState.hands.length > 0, 'a hand tracked for hand occlusion', 60000);
 
       const network = requests.filter((r) => r.url.startsWith('http'));
       const counts = new Map();
