@@ -54,27 +54,35 @@ export async function openBenchPage({ isolated = false } = {}) {
       `--use-file-for-fake-video-capture=${FAKE_CAMERA}`,
     ],
   });
-  const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
-  const quiet = /^(?:[IW]\d{4} |Graph (?:successfully started|finished closing)|INFO: Created TensorFlow Lite|.*GPU stall due to ReadPixels)/;
-  page.on('console', (msg) => {
-    if (msg.type() === 'error' || process.env.BENCH_VERBOSE) {
-      if (!quiet.test(msg.text())) console.error(`[page] ${msg.text()}`);
-    }
-  });
-  if (isolated) {
-    await page.route(`${server.origin}/**`, async (route) => {
-      const response = await route.fetch();
-      await route.fulfill({
-        response,
-        headers: { ...response.headers(), 'cross-origin-opener-policy': 'same-origin', 'cross-origin-embedder-policy': 'require-corp' },
-      });
+  // Every page in its own browser context (its own window: no background-tab throttling, no shared globals),
+  // with the same logging and, when isolated, the same COOP/COEP headers.
+  const preparePage = async () => {
+    const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    const quiet = /^(?:[IW]\d{4} |Graph (?:successfully started|finished closing)|INFO: Created TensorFlow Lite|.*GPU stall due to ReadPixels)/;
+    page.on('console', (msg) => {
+      if (msg.type() === 'error' || process.env.BENCH_VERBOSE) {
+        if (!quiet.test(msg.text())) console.error(`[page] ${msg.text()}`);
+      }
     });
-  }
-  page.on('pageerror', (e) => console.error(`[page error] ${e.message}`));
-  await page.goto(`${server.origin}/scripts/bench-page.html`);
+    if (isolated) {
+      await page.route(`${server.origin}/**`, async (route) => {
+        const response = await route.fetch();
+        await route.fulfill({
+          response,
+          headers: { ...response.headers(), 'cross-origin-opener-policy': 'same-origin', 'cross-origin-embedder-policy': 'require-corp' },
+        });
+      });
+    }
+    page.on('pageerror', (e) => console.error(`[page error] ${e.message}`));
+    await page.goto(`${server.origin}/scripts/bench-page.html`);
+    return page;
+  };
+  const page = await preparePage();
   return {
     page,
     origin: server.origin,
+    /** Another bench page in the same browser (its own context), for side-by-side runs. */
+    newPage: preparePage,
     async close() {
       await browser.close().catch(() => {});
       server.close();
