@@ -194,6 +194,8 @@ export class CalibrationController {
       this.endCalibrating();
       session.requestTrackers('hand', false);
       session.setHandCrops(false);
+      // The hand task stops unless a mounted item (or hand occlusion) still needs it.
+      session.ensureTrackers().catch(() => {});
     }
   }
 
@@ -376,6 +378,7 @@ export class CalibrationController {
     } finally {
       this.endCalibrating();
       session.requestTrackers('face', false);
+      session.ensureTrackers().catch(() => {});
     }
   }
 
