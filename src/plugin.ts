@@ -22,6 +22,27 @@ export type { Mat3 } from './math/rotation.js';
 export { backProject, projectPoint } from './math/camera.js';
 // The canonical face (MediaPipe's average face, mm) and its named landmarks, for face anchors.
 export { canonicalFace, FACE } from './tracking/canonical-face.js';
+
+/**
+ * The canonical face mesh's 898 triangles, 3 indices each into the 468 canonical vertices (counter-clockwise
+ * seen from the front, +z), loaded lazily: the chunk the head occluder also loads (render/face-mesh-data.ts).
+ */
+export async function faceTriangles(): Promise<Uint16Array> {
+  const { FACE_TRIANGLES_B64, FACE_TRIANGLE_COUNT } = await import('./render/face-mesh-data.js');
+  const bin = atob(FACE_TRIANGLES_B64);
+  const index = new Uint16Array(FACE_TRIANGLE_COUNT * 3);
+  let acc = 0, bits = 0, o = 0;
+  for (let i = 0; i < bin.length && o < index.length; i++) {
+    acc |= bin.charCodeAt(i) << bits;
+    bits += 8;
+    while (bits >= 9 && o < index.length) {
+      index[o++] = acc & 0x1ff;
+      acc >>>= 9;
+      bits -= 9;
+    }
+  }
+  return index;
+}
 // Head anchors (hat line, ear lobes, crown...) of the generic head model aligned to the canonical face:
 // data only, no mesh download (docs/head-model.md).
 export { HEAD_ANCHOR_NAMES, hatLine, hatLineLocal, headAnchor, headAnchorLocal, headPointToCamera, headSize } from './render/head-anchors.js';

@@ -7,4 +7,5 @@ import type { ItemPluginLoader } from './contract.js';
 
 export const BUILTIN_ITEM_TYPES: Readonly<Record<string, ItemPluginLoader>> = {
   glasses: () => import('./glasses/index.js').then((m) => m.default),
+  mask: () => import('./mask/index.js').then((m) => m.default),
 };
