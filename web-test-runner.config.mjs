@@ -8,6 +8,7 @@ import { fileURLToPath } from 'node:url';
 import { esbuildPlugin } from '@web/dev-server-esbuild';
 import { playwrightLauncher } from '@web/test-runner-playwright';
 import { readmeSiteMiddleware } from './test/readme-site.mjs';
+import { shopifySiteMiddleware } from './test/shopify-site.mjs';
 
 const ROOT = dirname(fileURLToPath(import.meta.url));
 const executablePath = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
@@ -42,7 +43,8 @@ export default {
   },
   filterBrowserLogs: ({ args }) => !(typeof args[0] === 'string' && MEDIAPIPE_NOISE.test(args[0])),
   // /readme-site/: the README's pages built from the `npm pack` tarball, served untransformed (test/readme-site.mjs).
-  middleware: [readmeSiteMiddleware(ROOT)],
+  // /shopify-site/: the Shopify app block rendered with liquidjs (test/shopify-site.mjs).
+  middleware: [readmeSiteMiddleware(ROOT), shopifySiteMiddleware(ROOT)],
   plugins: [esbuildPlugin({ ts: true, target: 'es2022' })],
   browsers: [
     playwrightLauncher({
