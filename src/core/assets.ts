@@ -5,6 +5,7 @@
  *   <base>/mediapipe/wasm/vision_wasm_internal.{js,wasm}
  *   <base>/models/face_landmarker.task, hand_landmarker.task, selfie_segmentation.tflite (person mask),
  *                pose_landmarker_lite.task (body pose)
+ *   <base>/models/jeeliz_head_occluder.obj (the head occluder's generic head, when a face item is mounted)
  *   <base>/opencv/index.js (calibration path only)
  */
 /** The tasks-vision wasm as MediaPipe's own guides load it, pinned to the bundled version. */
@@ -12,6 +13,9 @@ export const OFFICIAL_WASM_BASE = 'https://cdn.jsdelivr.net/npm/@mediapipe/tasks
 
 /** opencv.js as an ES module (the card ruler's detector), pinned to the version the SDK is tested with. */
 export const OFFICIAL_OPENCV_URL = 'https://cdn.jsdelivr.net/npm/@opencvjs/web@5.0.0-release.2/lib/index.js';
+
+/** The generic head model of the head occluder (jeeliz, Apache-2.0), pinned to a commit (docs/head-model.md). */
+export const OFFICIAL_HEAD_MODEL_URL = 'https://raw.githubusercontent.com/jeeliz/jeelizFaceFilter/171048f0/demos/threejs/glassesVTO/dev/face.obj';
 
 export const OFFICIAL_MODEL_URLS = {
   face: 'https://storage.googleapis.com/mediapipe-models/face_landmarker/face_landmarker/float16/1/face_landmarker.task',
@@ -29,6 +33,8 @@ export interface AssetUrls {
   segmentationModelUrl: string;
   /** The tracking worker's pose task (items that need the body). */
   poseModelUrl: string;
+  /** The head occluder's generic head (OBJ), loaded when a face item is mounted. */
+  headModel: string;
   opencv: string;
 }
 
@@ -54,6 +60,7 @@ export function assetUrls(assetBase: string | null, pageUrl: string): AssetUrls 
       handModel: resolveUrl('models/hand_landmarker.task', base),
       segmentationModelUrl: resolveUrl('models/selfie_segmentation.tflite', base),
       poseModelUrl: resolveUrl('models/pose_landmarker_lite.task', base),
+      headModel: resolveUrl('models/jeeliz_head_occluder.obj', base),
       opencv: resolveUrl('opencv/index.js', base),
     };
   }
@@ -63,6 +70,7 @@ export function assetUrls(assetBase: string | null, pageUrl: string): AssetUrls 
     handModel: OFFICIAL_MODEL_URLS.hand,
     segmentationModelUrl: OFFICIAL_MODEL_URLS.segmentation,
     poseModelUrl: OFFICIAL_MODEL_URLS.pose,
+    headModel: OFFICIAL_HEAD_MODEL_URL,
     opencv: OFFICIAL_OPENCV_URL,
   };
 }

@@ -6,9 +6,13 @@
  *   nose bridge, landmark 168, lies about 2 mm in front of the lens plane); it hides a far temple passing
  *   behind the cheek. Its triangles are loaded lazily (`loadFaceSurface`), when an item is
  *   mounted;
- * - an ellipsoid for the back of the head: its sides follow the face width at ear level, its front stays
- *   behind the eyes.
- * Both are in canonical-face millimetres (x to the subject's left, y up, z out of the face), scaled by the
+ * - the generic head model (render/head-model-mesh.ts, docs/head-model.md) for the back, the sides, the
+ *   ears and the neck: aligned offline to the canonical face, its own face pushed behind the face surface.
+ *   It downloads (`modelUrl`, the asset base's models/jeeliz_head_occluder.obj) the first time a face is
+ *   fitted, that is only when an item that tracks the face is mounted;
+ * - until it has loaded (or when it cannot), an ellipsoid for the back of the head instead: its sides follow
+ *   the face width at ear level, its front stays behind the eyes.
+ * All are in canonical-face millimetres (x to the subject's left, y up, z out of the face), scaled by the
  * face's `modelScale`.
  */
 import { BufferAttribute, BufferGeometry, Group, Matrix4, Mesh, SphereGeometry } from 'three';
@@ -16,6 +20,7 @@ import { createOccluderMaterial } from './occluder-material.js';
 import type { Pose } from '../math/types.js';
 import { poseToMatrix } from './pose-matrix.js';
 import { canonicalFace } from '../tracking/canonical-face.js';
+import { headModelGeometry } from './head-model-mesh.js';
 
 /** Ellipsoid in canonical-face millimetres (x to the subject's left, y up, z out of the face). */
 export const HEAD_ELLIPSOID = {
@@ -71,9 +76,34 @@ export function faceSurfaceGeometry(vertices: readonly { x: number; y: number; z
   return geometry;
 }
 
+/** The head model's geometry per URL, shared by every viewer of the page (downloaded and parsed once). */
+const headModels = new Map<string, Promise<BufferGeometry>>();
+
+function headModelFor(url: string, init?: RequestInit): Promise<BufferGeometry> {
+  let geometry = headModels.get(url);
+  if (!geometry) {
+    geometry = (async () => {
+      const response = await fetch(url, init);
+      if (!response.ok) throw new Error(`head model ${url}: HTTP ${response.status}`);
+      return headModelGeometry(await response.text(), canonicalFace(), FACE_OCCLUDER_INSET + FACE_OCCLUDER_BACK);
+    })();
+    headModels.set(url, geometry);
+    geometry.catch(() => headModels.delete(url));
+  }
+  return geometry;
+}
+
 export class HeadOccluder {
-  /** Named `tryon-head-occluder`; its children `tryon-head-ellipsoid` and, once loaded, `tryon-face-occluder`. */
+  /**
+   * Named `tryon-head-occluder`; its children `tryon-head-ellipsoid` (the fallback), and once loaded
+   * `tryon-face-occluder` (the tracked face surface) and `tryon-head-model` (which hides the ellipsoid).
+   */
   readonly group = new Group();
+  /** Where the head model comes from (null: no head model, the ellipsoid stays). Read on the first fitted face. */
+  modelUrl: (() => string | null) | null = null;
+  /** The head model's load: null before it started; rejects when it failed (the ellipsoid stays). */
+  headModel: Promise<void> | null = null;
+  private readonly ellipsoid: Mesh;
   private readonly ellipsoidMatrix = new Matrix4();
   private readonly scale = new Matrix4();
   private surface: Promise<void> | null = null;
@@ -90,6 +120,28 @@ export class HeadOccluder {
     const r = HEAD_ELLIPSOID.radii;
     ellipsoid.matrix.copy(this.ellipsoidMatrix.makeScale(r.x, r.y, r.z).setPosition(c.x, c.y, c.z));
     this.group.add(ellipsoid);
+    this.ellipsoid = ellipsoid;
+  }
+
+  /**
+   * Downloads the head model (the jeeliz head's OBJ, about 1.1 MB, 320 KB gzipped) and puts it in place of
+   * the ellipsoid. Once per occluder; a failed load leaves the ellipsoid (and a warning on the console).
+   */
+  loadHeadModel(url: string, init?: RequestInit): Promise<void> {
+    if (this.headModel) return this.headModel;
+    const load = headModelFor(url, init).then((geometry) => {
+      const mesh = new Mesh(geometry, createOccluderMaterial());
+      mesh.name = 'tryon-head-model';
+      mesh.renderOrder = -1;
+      this.group.add(mesh);
+      this.ellipsoid.visible = false;
+    });
+    this.headModel = load;
+    // A failed load is not retried every frame: the ellipsoid stays for this session.
+    load.catch((e: unknown) => {
+      console.warn(`truesize-tryon: the head model did not load (${e instanceof Error ? e.message : String(e)}); the head occluder stays an ellipsoid`);
+    });
+    return load;
   }
 
   /** Loads the face mesh's triangles (a lazy chunk, about 3 KB gzip) and adds the face surface. */
@@ -107,6 +159,10 @@ export class HeadOccluder {
   fit(face: { pose: Pose; modelScale: number } | null): void {
     this.group.visible = !!face;
     if (!face) return;
+    if (!this.headModel && this.modelUrl) {
+      const url = this.modelUrl();
+      if (url) this.loadHeadModel(url).catch(() => {});
+    }
     poseToMatrix(face.pose, undefined, this.group.matrix);
     this.group.matrix.multiply(this.scale.makeScale(face.modelScale, face.modelScale, face.modelScale));
     this.group.matrixWorldNeedsUpdate = true;

@@ -63,6 +63,8 @@ export interface SessionHooks {
    * ammo.js with its wasm from the official location.
    */
   createPhysicsWorld?(): Promise<PhysicsWorld>;
+  /** The head occluder's generic head model URL (the viewer's asset base); without it the head stays an ellipsoid. */
+  headModelUrl?(): string | null;
 }
 
 export interface SessionOptions {
@@ -121,6 +123,8 @@ export class Session {
       onError: (e) => hooks.onError(e),
     });
     this.loop = new FrameLoop(this.clock, (_now, elapsed) => this.tick(elapsed));
+    // The head model downloads on the first fitted face (render/occluder.ts), so only for face items.
+    this.headOccluder.modelUrl = () => hooks.headModelUrl?.() ?? null;
     scene.occluders.add(this.headOccluder.group);
     scene.occluders.add(this.handOccluder.group);
   }

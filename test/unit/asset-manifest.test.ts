@@ -52,6 +52,7 @@ describe('runtime asset manifest', () => {
       rel(urls.handModel),
       rel(urls.segmentationModelUrl),
       rel(urls.poseModelUrl),
+      rel(urls.headModel), // the head occluder's generic head (face items only; src/render/occluder.ts)
       rel(urls.opencv),
       'opencv/opencv_js.js', // imported by opencv/index.js
       rel(ammoWasmUrl({ assetBase: base, pageUrl: 'https://shop.example/p/1' })), // physics items only (src/physics/load.ts)
@@ -71,6 +72,7 @@ describe('runtime asset manifest', () => {
     expect(defaults.poseModelUrl).toBe(OFFICIAL_MODEL_URLS.pose);
     expect(byTarget.get('opencv/index.js')!.origin.url).toBe(OFFICIAL_OPENCV_URL);
     expect(byTarget.get('ammo/ammo.wasm.wasm')!.origin.url).toBe(OFFICIAL_AMMO_WASM_URL);
+    expect(byTarget.get('models/jeeliz_head_occluder.obj')!.origin.url).toBe(defaults.headModel);
     expect(ammoWasmUrl({ pageUrl: 'https://shop.example/p/1' })).toBe(OFFICIAL_AMMO_WASM_URL);
     for (const e of manifest.runtime.filter((x) => x.target.startsWith('mediapipe/wasm/'))) {
       expect(e.origin.url).toBe(`${OFFICIAL_WASM_BASE}/${e.target.split('/').pop()}`);

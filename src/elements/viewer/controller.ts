@@ -91,6 +91,7 @@ export function createViewerSession(ctx: ViewerContext, stage: Stage): Session {
     onWarning: (warning, productId) => products.specWarning(warning, productId),
     // ammo.js downloads only when an item asks for physics, its wasm from the asset base.
     createPhysicsWorld: () => import('../../physics/load.js').then((m) => m.createAmmoWorld({ assetBase: readAttribute(host, 'asset-base'), pageUrl: document.baseURI })),
+    headModelUrl: () => assetUrls(readAttribute(host, 'asset-base'), document.baseURI).headModel,
   });
 }
 
