@@ -66,6 +66,35 @@ const KINDS = {
       $('fit-frame').textContent = '–';
     },
   },
+  // Earrings (built in, docs/items/earrings.md): a size is the drop length and width; no fit report.
+  earrings: {
+    setup(p) {
+      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
+      if (crumb) Object.assign(crumb, { textContent: 'Earrings', href: './index.html#earrings' });
+      $('size-table').querySelector('caption').textContent = 'Earring sizes: length below the piercing and width';
+      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Drop length</th><th scope="col">Width</th></tr>';
+      $('prompt').querySelector('p').textContent = 'Use your camera to see these earrings on your ears, life-size; move your head to see them swing. Or start with a sample photo or clip.';
+      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
+      const hide = (id) => { $(id).hidden = true; $(id).previousElementSibling.hidden = true; };
+      label('fit-frame', 'Drop length');
+      hide('fit-face');
+      hide('fit-pd');
+      hide('fit-diff');
+      $('fit-note').textContent = p.earring?.style === 'stud'
+        ? 'Studs sit on the ear lobe at their real diameter.'
+        : 'Drawn at the real length below the piercing, swinging with a physics simulation as your head moves. An ear turned away from the camera hides its earring behind your head.';
+    },
+    cells: (p, s) => [`${s.dropLength} mm`, `${s.width} mm`],
+    facts: (p, s) => [
+      ['Selected', `${s.label ?? s.id}`],
+      ['Drop length', `${s.dropLength} mm`],
+      ['Width', `${s.width} mm`],
+      ['Style', p.earring?.style ?? 'drop'],
+    ],
+    showSize(p, s) {
+      $('fit-frame').textContent = `${s.dropLength} mm`;
+    },
+  },
 };
 // Errors that calibrate() / measureCardScale() reject with; shown next to their button, not in the session box.
 const FLOW_ERRORS = new Set(['calibration-timeout', 'calibration-degenerate', 'scale-failed', 'invalid-argument', 'asset-load-failed', 'camera-unavailable']);
@@ -92,7 +121,7 @@ function init(p) {
   document.title = `Try on ${p.name} · TrueSize Optics`;
   $('crumb').textContent = p.name;
   $('product-name').textContent = p.name;
-  $('product-colour').textContent = p.type === 'headband' ? `headband · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  $('product-colour').textContent = p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
   const kind = KINDS[p.type] ?? KINDS.glasses;
   kind.setup(p);
   $('product-price').textContent = formatPrice(p.price);

@@ -114,6 +114,64 @@ export const products = [
     ],
     defaultSize: 's-m',
   },
+  // Earrings (built in: docs/items/earrings.md). A size is the drop length below the piercing and the width,
+  // in mm; drops and hoops swing with the SDK's physics rig (ammo.js, loaded only for them), studs need none.
+  {
+    type: 'earrings',
+    id: 'jade-drop-earrings',
+    name: 'Jade drop',
+    units: 'mm',
+    price: 89,
+    colourName: 'Jade and pearl, 3D model',
+    description:
+      'Drop earrings as a detailed 3D model (glTF) that swing as you move your head. Two lengths.',
+    // The model's units are unknown: it is scaled to each size's drop length.
+    earring: { style: 'drop', model: { url: '/assets/media/products/mindar_earring_jade.glb', units: 'unknown' } },
+    sizes: [{ id: 'short', label: 'Short', dropLength: 28, width: 10 }, { id: 'long', label: 'Long', dropLength: 40, width: 14 }],
+    defaultSize: 'short',
+    credit: {
+      text: '3D model "Earring Jade" by Softmind Game Factory',
+      licence: 'CC BY 4.0',
+      licenceUrl: 'https://creativecommons.org/licenses/by/4.0/',
+      source: 'https://github.com/hiukim/mind-ar-js/tree/master/examples/face-tracking/assets/earring',
+    },
+  },
+  {
+    type: 'earrings',
+    id: 'ember-drop-earrings',
+    name: 'Ember',
+    units: 'mm',
+    price: 49,
+    colourName: 'Gold with orange glass',
+    description: 'A teardrop of orange glass on a short gold wire. Swings freely from the hook.',
+    earring: { style: 'drop', color: '#d4af37', gemColor: '#ff6a1a', mass: 0.004 },
+    sizes: [{ id: 's', label: 'S', dropLength: 30, width: 9 }, { id: 'm', label: 'M', dropLength: 38, width: 11 }, { id: 'l', label: 'L', dropLength: 48, width: 13 }],
+    defaultSize: 'm',
+  },
+  {
+    type: 'earrings',
+    id: 'halo-hoops',
+    name: 'Halo',
+    units: 'mm',
+    price: 59,
+    colourName: 'Polished gold',
+    description: 'Classic gold hoops in three diameters.',
+    earring: { style: 'hoop', color: '#e2b94c', wire: 1.6, mass: 0.002 },
+    sizes: [{ id: '20', label: '20 mm', dropLength: 20, width: 20 }, { id: '30', label: '30 mm', dropLength: 30, width: 30 }, { id: '40', label: '40 mm', dropLength: 40, width: 40 }],
+    defaultSize: '30',
+  },
+  {
+    type: 'earrings',
+    id: 'dot-studs',
+    name: 'Dot',
+    units: 'mm',
+    price: 29,
+    colourName: 'Emerald green',
+    description: 'Round studs that sit on the lobe. Three diameters.',
+    earring: { style: 'stud', color: '#d4af37', gemColor: '#1f9e5a' },
+    sizes: [{ id: '4', label: '4 mm', dropLength: 4, width: 4 }, { id: '6', label: '6 mm', dropLength: 6, width: 6 }, { id: '8', label: '8 mm', dropLength: 8, width: 8 }],
+    defaultSize: '6',
+  },
 ];
 
 /** Accessory types the SDK will support; glasses (built in) and headbands (a plugin) can be tried on today. */
@@ -121,7 +179,7 @@ export const categories = [
   { id: 'glasses', name: 'Glasses', available: true, blurb: 'Optical frames and sunglasses, shown at their real width on your face.' },
   { id: 'headbands', name: 'Headbands', available: true, blurb: 'Elastic headbands sized by head circumference, drawn at the size you pick.' },
   { id: 'hats', name: 'Hats', available: false, blurb: 'Caps and hats sized to your head circumference.' },
-  { id: 'earrings', name: 'Earrings', available: false, blurb: 'Studs and drops at their true length, with natural swing.' },
+  { id: 'earrings', name: 'Earrings', available: true, blurb: 'Studs and drops at their true length, with natural swing.' },
   { id: 'rings', name: 'Rings', available: false, blurb: 'Rings on your own hand, with your ring size measured.' },
   { id: 'watches', name: 'Watches', available: false, blurb: 'Watch faces at their real case diameter on your wrist.' },
 ];

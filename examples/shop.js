@@ -100,6 +100,27 @@ function soonCard(c) {
 
 document.getElementById('glasses-grid').append(...products.filter((p) => p.type === 'glasses').map(productCard));
 document.getElementById('headband-grid').append(...products.filter((p) => p.type === 'headband').map(headbandCard));
+/** An earring card: the product's sizes as drop length x width (mm). */
+function earringCard(p) {
+  const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
+  const art = el('div', { className: 'art', ariaHidden: 'true' }, icon('earrings'));
+  const href = `./product.html?id=${encodeURIComponent(p.id)}`;
+  const sizes = el('ul', { className: 'sizes', ariaLabel: 'Sizes' },
+    ...p.sizes.map((s) => el('li', { title: `${s.dropLength} mm long, ${s.width} mm wide` }, `${s.label ?? s.id} · ${s.dropLength} × ${s.width} mm`)));
+  const body = el('div', { className: 'body' },
+    el('div', { className: 'title' }, el('h3', { id: `t-${p.id}` }, p.name), el('span', { className: 'price' }, formatPrice(p.price))),
+    el('p', { className: 'meta' }, `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}`),
+    el('p', { className: 'meta' }, `Default ${def.label ?? def.id}: ${def.dropLength} mm drop`),
+    sizes,
+    el('div', { className: 'actions' }, el('a', { className: 'button', href, ariaLabel: `Try on ${p.name}` }, 'Try on')),
+  );
+  const card = el('li', { className: 'card' }, art, body);
+  card.setAttribute('aria-labelledby', `t-${p.id}`);
+  return card;
+}
+
+document.getElementById('earring-grid')?.append(...products.filter((p) => p.type === 'earrings').map(earringCard));
+
 document.getElementById('soon-grid').append(...categories.filter((c) => !c.available).map(soonCard));
 
 // The hero: one frame in its three sizes, drawn on a common scale.
