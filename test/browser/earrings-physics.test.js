@@ -239,6 +239,57 @@ describe('earrings physics rig', function () {
     assert(afterMany.created - before.created > 50 * 8, 'the cycles did build rigs');
   });
 
+  it('a physics-aligned body turns with the simulation and keeps its bone on the chain; a physics body drags its bone with it', async () => {
+    // hook (follows the lobe) -> link (a 1 g capsule) -> bead (a 3 g sphere), both joints free to swing.
+    const chain = (beadKind) => ({
+      type: 'earrings', id: `chain-${beadKind}`, units: 'mm', wear: 'left', sizes: [{ id: 'a', dropLength: 30, width: 6 }],
+      earring: {
+        style: 'drop',
+        rig: {
+          bones: [{ name: 'hook', rest: [0, 0, 0] }, { name: 'link', parent: 'hook', rest: [0, -1, 0] }, { name: 'bead', parent: 'link', rest: [0, -14, 0] }],
+          bodies: [
+            { name: 'hook', bone: 'hook', kind: 'bone', shape: { kind: 'sphere', radius: 0.5 } },
+            { name: 'link', bone: 'link', kind: 'physics', mass: 0.001, shape: { kind: 'capsule', radius: 0.6, height: 12 }, offset: [0, -7, 0] },
+            { name: 'bead', bone: 'bead', kind: beadKind, mass: 0.003, shape: { kind: 'sphere', radius: 3 }, offset: [0, -3, 0] },
+          ],
+          constraints: [
+            { bodyA: 'hook', bodyB: 'link', angular: { x: [-70, 70], y: [-20, 20], z: [-70, 70] } },
+            { bodyA: 'link', bodyB: 'bead', angular: { x: [-60, 60], y: [-20, 20], z: [-60, 60] } },
+          ],
+        },
+      },
+    });
+    const run = async (beadKind) => {
+      const item = await earrings.create(earrings.validate(chain(beadKind)), hostFor(world));
+      await item.setSize('a');
+      let worstOffChain = 0, worstTurn = 0;
+      for (let i = 0; i < 120; i++) {
+        const t = i / 60;
+        if (i % 2 === 0) item.update(face(0, 25 * Math.sin(2 * Math.PI * 1.8 * t), t * 1000));
+        item.step(STEP);
+        const link = item.group.getObjectByName('left:link').matrix;
+        const bead = item.group.getObjectByName('left:bead').matrix;
+        // Where the chain puts the bead's bone: the link's pose times the rest offset (0, -14, 0).
+        const e = link.elements;
+        const on = { x: e[12] - 14 * e[4], y: e[13] - 14 * e[5], z: e[14] - 14 * e[6] };
+        const b = bead.elements;
+        worstOffChain = Math.max(worstOffChain, Math.hypot(b[12] - on.x, b[13] - on.y, b[14] - on.z));
+        // The bead's own turn relative to the link (angle between their y axes).
+        const dot = (e[4] * b[4] + e[5] * b[5] + e[6] * b[6]) / Math.hypot(e[4], e[5], e[6]) / Math.hypot(b[4], b[5], b[6]);
+        worstTurn = Math.max(worstTurn, Math.acos(Math.min(1, dot)));
+      }
+      item.dispose();
+      return { worstOffChain, worstTurn };
+    };
+    const aligned = await run('physics-aligned');
+    const free = await run('physics');
+    console.log(`chain under a 25 mm, 1.8 Hz head sway: physics-aligned bead ${aligned.worstOffChain.toExponential(2)} mm off the chain, turned up to ${(aligned.worstTurn / DEG).toFixed(1)} deg from its link; physics bead ${free.worstOffChain.toFixed(3)} mm off, turned ${(free.worstTurn / DEG).toFixed(1)} deg`);
+    assert(aligned.worstOffChain < 1e-6, 'the aligned bone stays on the chain');
+    assert(aligned.worstTurn > 1 * DEG, 'and turns with the simulation');
+    assert(free.worstOffChain > aligned.worstOffChain, 'a physics body moves its bone where the solver puts it (the joints stretch a little)');
+    assert(free.worstOffChain < 1, 'but the joint holds');
+  });
+
   it('a rig that runs away is reset to its rest pose and reported once', async () => {
     const spec = pendulumSpec();
     // A joint whose linear y axis is free: the drop falls off the hook under gravity.
