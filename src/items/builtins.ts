@@ -8,5 +8,6 @@ import type { ItemPluginLoader } from './contract.js';
 export const BUILTIN_ITEM_TYPES: Readonly<Record<string, ItemPluginLoader>> = {
   earrings: () => import('./earrings/index.js').then((m) => m.default),
   glasses: () => import('./glasses/index.js').then((m) => m.default),
+  hat: () => import('./hat/index.js').then((m) => m.default),
   mask: () => import('./mask/index.js').then((m) => m.default),
 };
