@@ -1,7 +1,7 @@
 // Product page: mounts the product in <tryon-viewer>, shows the live fit, and falls back to sample photos
 // when there is no camera. Uses only the SDK's public element API and events.
 import { registerItemType } from 'truesize-tryon';
-import { findProduct, formatPrice, headRange, presentMedia, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
+import { findProduct, formatPrice, headRange, maskFits, maskWidth, presentMedia, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
 
 // Headbands are not built into the SDK: a third-party plugin (plugins/headband/headband.js) handles them,
 // loaded only when a headband is mounted. product.html's import map points 'truesize-tryon' (and the
@@ -95,6 +95,33 @@ const KINDS = {
       $('fit-frame').textContent = `${s.dropLength} mm`;
     },
   },
+  // Face masks (built in, docs/items/mask.md): a size is the mask's flat width; the fit panel compares it
+  // with the width the shopper's face takes.
+  mask: {
+    setup(p) {
+      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
+      if (crumb) Object.assign(crumb, { textContent: 'Face masks', href: './index.html#masks' });
+      $('size-table').querySelector('caption').textContent = 'Mask widths (laid flat) and the face breadths they fit';
+      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Mask width</th><th scope="col">Fits faces about</th></tr>';
+      $('prompt').querySelector('p').textContent = 'Use your camera to see this mask on your face, life-size. Or start with one of our sample photos.';
+      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
+      const hide = (id) => { $(id).hidden = true; $(id).previousElementSibling.hidden = true; };
+      label('fit-face', 'Face breadth');
+      label('fit-frame', 'Mask width');
+      label('fit-diff', 'Your face takes');
+      hide('fit-pd');
+      $('fit-note').textContent = 'Face breadth is measured at the ears, facing the camera. A mask that is too small stops short on your cheeks; one too large reaches round to your ears.';
+    },
+    cells: (p, s) => [`${maskWidth(s)} mm`, maskFits(s)],
+    facts: (p, s) => [
+      ['Selected', `${s.label ?? s.id} (${maskWidth(s)} mm)`],
+      ['Width (flat)', `${maskWidth(s)} mm`],
+      ['Fits faces about', maskFits(s)],
+    ],
+    showSize(p, s) {
+      $('fit-frame').textContent = `${maskWidth(s)} mm`;
+    },
+  },
 };
 // Errors that calibrate() / measureCardScale() reject with; shown next to their button, not in the session box.
 const FLOW_ERRORS = new Set(['calibration-timeout', 'calibration-degenerate', 'scale-failed', 'invalid-argument', 'asset-load-failed', 'camera-unavailable']);
@@ -121,7 +148,7 @@ function init(p) {
   document.title = `Try on ${p.name} · TrueSize Optics`;
   $('crumb').textContent = p.name;
   $('product-name').textContent = p.name;
-  $('product-colour').textContent = p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  $('product-colour').textContent = p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : p.type === 'mask' ? `face mask · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
   const kind = KINDS[p.type] ?? KINDS.glasses;
   kind.setup(p);
   $('product-price').textContent = formatPrice(p.price);
@@ -184,6 +211,7 @@ function init(p) {
   let lastFitPaint = 0;
   viewer.addEventListener('tryon-fit', (e) => {
     if (p.type === 'headband') return showHeadbandFit(e.detail);
+    if (p.type === 'mask') return showMaskFit(e.detail);
     const f = smooth(e.detail);
     const now = performance.now();
     if (now - lastFitPaint < 200) return; // a readable rate; the event comes every frame
@@ -214,6 +242,23 @@ function init(p) {
     $('fit-scale').textContent = SCALE_NAMES[f.scaleSource] ?? String(f.scaleSource);
     $('fit-hint').textContent = 'Elastic: a size fits the head circumferences in the table. Measure round your head above the eyebrows to choose.';
     $('fit-hint').className = 'fit-hint';
+  }
+
+  // The mask's fit report (docs/items/mask.md): the face breadth at the ears, the width of mask it takes,
+  // the verdict (small / good / large beyond the uncertainty) and the recommended size.
+  function showMaskFit(f) {
+    const now = performance.now();
+    if (now - lastFitPaint < 200) return;
+    lastFitPaint = now;
+    const m = f.measures;
+    const u = f.uncertainty?.faceWidth;
+    $('fit-face').textContent = Number.isFinite(u) ? `${mm(m.faceWidth)} ± ${Math.max(1, Math.round(u))} mm` : mm(m.faceWidth);
+    $('fit-frame').textContent = mm(m.maskWidth);
+    $('fit-diff').textContent = `${mm(m.fittingWidth)} wide`;
+    $('fit-scale').textContent = SCALE_NAMES[f.scaleSource] ?? String(f.scaleSource);
+    const hint = $('fit-hint');
+    hint.textContent = f.advice ?? '';
+    hint.className = f.fit === 'small' ? 'fit-hint narrow' : f.fit === 'large' ? 'fit-hint wide' : 'fit-hint';
   }
 
   // ---- session state ---------------------------------------------------------------------------------

@@ -172,12 +172,43 @@ export const products = [
     sizes: [{ id: '4', label: '4 mm', dropLength: 4, width: 4 }, { id: '6', label: '6 mm', dropLength: 6, width: 6 }, { id: '8', label: '8 mm', dropLength: 8, width: 8 }],
     defaultSize: '6',
   },
+  // Face masks (built in: docs/items/mask.md). A size is the mask's flat width: the standard names take the
+  // SDK's widths (child 145, S 160, M 175, L 190 mm), or a size gives its own `width` in mm.
+  {
+    type: 'mask',
+    id: 'breeze-mask',
+    name: 'Breeze',
+    units: 'mm',
+    price: 9,
+    colourName: 'Sky blue pleated',
+    description:
+      'A three-layer pleated cotton mask with a soft nose wire, from the bridge of the nose to under the chin. ' +
+      'Four sizes by width: the fit panel says which one your face takes.',
+    material: { color: '#6f9fd8', pattern: 'pleated' },
+    sizes: [{ id: 'child', label: 'Child' }, { id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L' }],
+    defaultSize: 'M',
+  },
+  {
+    type: 'mask',
+    id: 'dots-mask',
+    name: 'Polka',
+    units: 'mm',
+    price: 12,
+    colourName: 'Navy polka print',
+    description:
+      'A printed cloth mask. The print is an image in the face mesh\'s UV layout (textures/mask-polka.svg, drawn for ' +
+      'this demo), so it sits on the face the way it was drawn.',
+    material: { texture: './textures/mask-polka.svg', roughness: 0.85 },
+    sizes: [{ id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L', width: 192 }],
+    defaultSize: 'M',
+  },
 ];
 
 /** Accessory types the SDK will support; glasses (built in) and headbands (a plugin) can be tried on today. */
 export const categories = [
   { id: 'glasses', name: 'Glasses', available: true, blurb: 'Optical frames and sunglasses, shown at their real width on your face.' },
   { id: 'headbands', name: 'Headbands', available: true, blurb: 'Elastic headbands sized by head circumference, drawn at the size you pick.' },
+  { id: 'masks', name: 'Face masks', available: true, blurb: 'Cloth and pleated masks by width, fitted to your face as it moves.' },
   { id: 'hats', name: 'Hats', available: false, blurb: 'Caps and hats sized to your head circumference.' },
   { id: 'earrings', name: 'Earrings', available: true, blurb: 'Studs and drops at their true length, with natural swing.' },
   { id: 'rings', name: 'Rings', available: false, blurb: 'Rings on your own hand, with your ring size measured.' },
@@ -233,4 +264,14 @@ const cm = (mm) => (mm / 10).toFixed(mm % 10 ? 1 : 0);
 /** "54-55 cm": the head circumferences a headband size fits. */
 export function headRange(s) {
   return `${cm(s.headCircumference.min)}-${cm(s.headCircumference.max)} cm`;
+}
+
+/** "153 mm": the face breadth a mask size fits (the SDK's M, 175 mm, fits the average 153.2 mm face). */
+export function maskFits(s) {
+  return `${Math.round((maskWidth(s) * 153.2) / 175)} mm`;
+}
+
+/** A mask size's flat width, mm: its own, or the standard size's (docs/items/mask.md). */
+export function maskWidth(s) {
+  return s.width ?? { child: 145, s: 160, m: 175, l: 190 }[(s.standard ?? s.id).toLowerCase()];
 }

@@ -1,5 +1,5 @@
 // The shop front: product cards per accessory type, from products.js.
-import { categories, formatPrice, headRange, products, sizeCode } from './products.js';
+import { categories, formatPrice, headRange, maskFits, maskWidth, products, sizeCode } from './products.js';
 import { frameSvg } from './frame-art.js';
 
 const el = (tag, props = {}, ...children) => {
@@ -72,6 +72,46 @@ function headbandCard(p) {
   return card;
 }
 
+/**
+ * A face mask from the front, to scale (1 SVG unit = 1 mm): a pleated panel the width of the size,
+ * 95 mm high, in the product's colour (a printed mask shows its print's navy), with ear loops.
+ */
+function maskSvg(p, size, { title } = {}) {
+  const w = maskWidth(size), h = 95;
+  const fill = p.material?.texture ? '#1f2f57' : p.material?.color ?? '#8fb3d9';
+  const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+  svg.setAttribute('viewBox', `${-w / 2 - 22} ${-h / 2 - 12} ${w + 44} ${h + 24}`);
+  svg.setAttribute('role', 'img');
+  const pleats = [-20, 0, 20].map((y) => `<path d="M${-w / 2 + 4} ${y} Q 0 ${y + 6} ${w / 2 - 4} ${y}" fill="none" stroke="rgba(0,0,0,.22)" stroke-width="2"/>`).join('');
+  const dots = p.material?.texture ? `<pattern id="dots-${p.id}" width="16" height="16" patternUnits="userSpaceOnUse"><circle cx="4" cy="4" r="2.2" fill="#f4efe2"/><circle cx="12" cy="12" r="2.2" fill="#f4efe2"/></pattern>` : '';
+  svg.innerHTML = `<title></title><defs>${dots}</defs>` +
+    `<path d="M${-w / 2} ${-h / 2 + 10} L${-w / 2 - 16} ${-h / 4} M${-w / 2} ${h / 2 - 10} L${-w / 2 - 16} ${h / 4} M${w / 2} ${-h / 2 + 10} L${w / 2 + 16} ${-h / 4} M${w / 2} ${h / 2 - 10} L${w / 2 + 16} ${h / 4}" stroke="#c9c9c9" stroke-width="2.5" fill="none"/>` +
+    `<path d="M${-w / 2} ${-h / 2 + 8} Q 0 ${-h / 2 - 8} ${w / 2} ${-h / 2 + 8} L ${w / 2} ${h / 2 - 8} Q 0 ${h / 2 + 6} ${-w / 2} ${h / 2 - 8} Z" fill="${fill}"/>` +
+    (dots ? `<path d="M${-w / 2} ${-h / 2 + 8} Q 0 ${-h / 2 - 8} ${w / 2} ${-h / 2 + 8} L ${w / 2} ${h / 2 - 8} Q 0 ${h / 2 + 6} ${-w / 2} ${h / 2 - 8} Z" fill="url(#dots-${p.id})"/>` : '') +
+    pleats;
+  svg.querySelector('title').textContent = title ?? `${p.name} mask`;
+  return svg;
+}
+
+function maskCard(p) {
+  const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
+  const art = el('div', { className: 'art' }, maskSvg(p, def, { title: `${p.name} mask, size ${def.label ?? def.id}` }));
+  const href = `./product.html?id=${encodeURIComponent(p.id)}`;
+  const sizes = el('ul', { className: 'sizes', ariaLabel: 'Sizes' },
+    ...p.sizes.map((s) => el('li', { title: `Fits faces about ${maskFits(s)} across` }, `${s.label ?? s.id} · ${maskWidth(s)} mm`)));
+  const body = el('div', { className: 'body' },
+    el('div', { className: 'title' }, el('h3', { id: `t-${p.id}` }, p.name), el('span', { className: 'price' }, formatPrice(p.price))),
+    el('p', { className: 'meta' }, `face mask · ${p.colourName}`),
+    el('p', { className: 'meta' }, `Width ${p.sizes.map(maskWidth).join(' / ')} mm`),
+    sizes,
+    el('div', { className: 'actions' },
+      el('a', { className: 'button', href, ariaLabel: `Try on ${p.name}` }, 'Try on')),
+  );
+  const card = el('li', { className: 'card' }, art, body);
+  card.setAttribute('aria-labelledby', `t-${p.id}`);
+  return card;
+}
+
 // Simple line icons (no emoji font needed).
 const ICONS = {
   hats: '<path d="M10 38h36M16 38c0-14 4-22 12-22s12 8 12 22"/><path d="M17 30h22"/>',
@@ -100,6 +140,7 @@ function soonCard(c) {
 
 document.getElementById('glasses-grid').append(...products.filter((p) => p.type === 'glasses').map(productCard));
 document.getElementById('headband-grid').append(...products.filter((p) => p.type === 'headband').map(headbandCard));
+document.getElementById('mask-grid')?.append(...products.filter((p) => p.type === 'mask').map(maskCard));
 /** An earring card: the product's sizes as drop length x width (mm). */
 function earringCard(p) {
   const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];

@@ -1,6 +1,6 @@
 /** Mask size logic: the face breadth measured from the landmarks, the fitting width, verdicts and the recommended size. */
 import { canonicalFace } from '../../src/plugin.js';
-import { coveredHalfArc, fittingWidth, maskFitAdvice, measureFaceWidth, MASK_FIT_TOLERANCE, yawDeg } from '../../src/items/mask/fit.js';
+import { coveredHalfArc, faceWidthRelativeError, fittingWidth, maskFitAdvice, measureFaceWidth, MASK_FIT_TOLERANCE, PRIOR_FOCAL_LOG_SD, yawDeg } from '../../src/items/mask/fit.js';
 import { validateMask } from '../../src/items/mask/spec.js';
 import type { FaceState } from '../../src/core/frame-state.js';
 
@@ -26,8 +26,8 @@ function face(scale: number, yaw = 0): FaceState {
 
 const product = validateMask({ type: 'mask', id: 'm', sizes: [{ id: 'child' }, { id: 'S' }, { id: 'M' }, { id: 'L' }] });
 const size = (id: string) => product.sizes.find((s) => s.id === id)!;
-const prior = { source: 'prior' as const, expectedError: 0.05 };
-const iris = { source: 'iris' as const, expectedError: 0.0 };
+const prior = 0.05;
+const iris = 0;
 
 describe('mask fit', () => {
   it('measures the face breadth at the ears from the landmarks (canonical: 153.2 mm)', () => {
@@ -69,6 +69,17 @@ describe('mask fit', () => {
     const face = (160 + MASK_FIT_TOLERANCE + 1) / fittingWidth(1);
     expect(maskFitAdvice(face, iris, size('S'), product.sizes).fit).toBe('small');
     expect(maskFitAdvice(face, prior, size('S'), product.sizes).fit).toBe('good');
+  });
+
+  it('the breadth\'s error adds the focal length\'s with prior intrinsics', () => {
+    const f = face(1);
+    const scale = { source: 'iris' as const, expectedError: 0.043 };
+    expect(faceWidthRelativeError({ scale, intrinsicsSource: 'calibrated' }, f)).toBeCloseTo(0.043, 6);
+    // The outline (234/454 at canonical z -24.4) lies 24.4 mm behind this synthetic face's irises (at its origin, 500 mm).
+    const contour = f.points[234]!.z, irisZ = 500;
+    expect(contour).toBeCloseTo(524.4, 1);
+    const focal = (PRIOR_FOCAL_LOG_SD * (contour - irisZ)) / contour;
+    expect(faceWidthRelativeError({ scale, intrinsicsSource: 'prior' }, f)).toBeCloseTo(Math.hypot(0.043, focal), 6);
   });
 
   it('a too-small mask covers less of the face: the covered half arc scales with width over breadth', () => {

@@ -8,13 +8,19 @@
  * (the M mask, 175 mm, fits the average face). A mask narrower than that by more than the tolerance is
  * `small` (its sides stop short on the cheeks and it gapes), wider is `large`.
  */
-import { FACE, type FaceState, type FitVerdict, type Intrinsics, type ScaleInfo } from '../../plugin.js';
+import { FACE, type FaceState, type FitVerdict, type FrameState, type Intrinsics } from '../../plugin.js';
 import { CANONICAL_FACE_BREADTH, WIDTH_PER_FACE_BREADTH, type MaskSize } from './spec.js';
 
 /** Half the step between the standard sizes (15 mm), mm of mask width: within it a size fits. */
 export const MASK_FIT_TOLERANCE = 7.5;
 /** Beyond this head yaw (degrees) the far outline point is not the ear-level contour: no measurement. */
 export const MAX_MEASURE_YAW_DEG = 25;
+
+/**
+ * One sigma of the focal length in log units when the intrinsics are the prior (as glasses' advice: webcams
+ * and phones 50-80 degrees, portraits far narrower).
+ */
+export const PRIOR_FOCAL_LOG_SD = 0.3;
 
 /** Head yaw from the pose, degrees (0 facing the camera). */
 export function yawDeg(face: Readonly<FaceState>): number {
@@ -36,6 +42,18 @@ export function measureFaceWidth(face: Readonly<FaceState>, k: Intrinsics): numb
   return (left.x - right.x) * r[0]! + (left.y - right.y) * r[3]! + (left.z - right.z) * r[6]!;
 }
 
+/**
+ * Relative one-sigma error of the face breadth: the scale source's, and with prior intrinsics the focal
+ * length's, whose effect on a breadth measured at the outline's depth is about (outline depth - iris depth) /
+ * outline depth.
+ */
+export function faceWidthRelativeError(frame: Pick<FrameState, 'scale' | 'intrinsicsSource'>, face: Readonly<FaceState>): number {
+  const contour = (face.points[FACE.rightCheekContour]!.z + face.points[FACE.leftCheekContour]!.z) / 2;
+  const iris = (face.irisRight.z + face.irisLeft.z) / 2;
+  const focal = frame.intrinsicsSource === 'prior' ? (PRIOR_FOCAL_LOG_SD * Math.max(0, contour - iris)) / contour : 0;
+  return Math.hypot(frame.scale.expectedError, focal);
+}
+
 /** The mask width that fits a face of breadth faceWidth, mm. */
 export function fittingWidth(faceWidth: number): number {
   return faceWidth * WIDTH_PER_FACE_BREADTH;
@@ -54,14 +72,14 @@ export interface MaskFitAdvice {
   advice: string;
   faceWidth: number;
   fittingWidth: number;
-  /** One sigma of fittingWidth from the metric scale, mm. */
+  /** One sigma of fittingWidth (the scale and, with prior intrinsics, the focal length), mm. */
   uncertainty: number;
 }
 
-/** The verdict for `size` on a face of `faceWidth`, and the best of `sizes`. */
-export function maskFitAdvice(faceWidth: number, scale: Readonly<ScaleInfo>, size: MaskSize, sizes: readonly MaskSize[]): MaskFitAdvice {
+/** The verdict for `size` on a face of `faceWidth` (relative one-sigma error `relativeError`), and the best of `sizes`. */
+export function maskFitAdvice(faceWidth: number, relativeError: number, size: MaskSize, sizes: readonly MaskSize[]): MaskFitAdvice {
   const fitting = fittingWidth(faceWidth);
-  const uncertainty = fitting * scale.expectedError;
+  const uncertainty = fitting * relativeError;
   const tolerance = MASK_FIT_TOLERANCE + uncertainty;
   const diff = size.width - fitting;
   const fit: FitVerdict = diff < -tolerance ? 'small' : diff > tolerance ? 'large' : 'good';

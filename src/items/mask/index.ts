@@ -10,7 +10,7 @@ import {
   type FitReport, type FrameState, type ItemHost, type ItemInstance, type ItemPlugin, type ItemUpdate, type SizeOption,
 } from '../../plugin.js';
 import { MaskDeformer } from './deform.js';
-import { coveredHalfArc, maskFitAdvice, measureFaceWidth, type MaskMeasure } from './fit.js';
+import { coveredHalfArc, faceWidthRelativeError, maskFitAdvice, measureFaceWidth, type MaskMeasure } from './fit.js';
 import { createMaskMaterial, fabricTexture, loadMaskTexture } from './material.js';
 import { maskTopology } from './region.js';
 import { CANONICAL_FACE_BREADTH, sizeDescription, validateMask, type MaskProduct, type MaskSize } from './spec.js';
@@ -20,7 +20,7 @@ export { validateMask, STANDARD_MASK_WIDTHS, WIDTH_PER_FACE_BREADTH, CANONICAL_F
 export { maskTopology, sectionArc, topEdgeY, faceUVs, MASK_TOP_EDGE, CHIN_WRAP_DIRECTION } from './region.js';
 export type { MaskTopology, RegionOptions } from './region.js';
 export { MaskDeformer, vertexNormals } from './deform.js';
-export { measureFaceWidth, fittingWidth, coveredHalfArc, maskFitAdvice, yawDeg, MASK_FIT_TOLERANCE, MAX_MEASURE_YAW_DEG } from './fit.js';
+export { measureFaceWidth, faceWidthRelativeError, fittingWidth, coveredHalfArc, maskFitAdvice, yawDeg, MASK_FIT_TOLERANCE, MAX_MEASURE_YAW_DEG, PRIOR_FOCAL_LOG_SD } from './fit.js';
 export type { MaskMeasure, MaskFitAdvice } from './fit.js';
 export { fabricShade, fabricTexture } from './material.js';
 
@@ -106,13 +106,14 @@ class MaskInstance implements ItemInstance {
     geometry.attributes.normal!.needsUpdate = true;
     const update: ItemUpdate = { matrix: CAMERA_TO_SCENE };
     if (width !== null && width > 0) {
-      const advice = maskFitAdvice(this.faceWidth, frame.scale, this.size, this.product.sizes);
+      const rel = faceWidthRelativeError(frame, face);
+      const advice = maskFitAdvice(this.faceWidth, rel, this.size, this.product.sizes);
       const report: FitReport<MaskMeasure> = {
         fit: advice.fit,
         advice: advice.advice,
         recommendedSize: advice.recommendedSize,
         measures: { faceWidth: width, fittingWidth: width * (advice.fittingWidth / advice.faceWidth), maskWidth: this.size.width, maskMinusFitting: this.size.width - width * (advice.fittingWidth / advice.faceWidth) },
-        uncertainty: { faceWidth: width * frame.scale.expectedError, fittingWidth: advice.uncertainty },
+        uncertainty: { faceWidth: width * rel, fittingWidth: advice.uncertainty },
       };
       update.fit = report;
     }
