@@ -49,8 +49,10 @@ export default [
       calibration: 'src/calibration/index.ts',
       // createAmmoWorld(): a few hundred bytes; the engine and the world are its dynamic imports (own chunks)
       physics: 'src/physics/load.ts',
+      // truesize-tryon/react: the React 18 wrapper (react is an optional peer dependency, never bundled)
+      react: 'src/react/index.ts',
     },
-    external,
+    external: (id) => external(id) || id === 'react' || id.startsWith('react/'),
     plugins: [resolve(), ammo(), ts(), minify()],
     output: {
       dir: 'dist',

@@ -9,6 +9,7 @@ import { esbuildPlugin } from '@web/dev-server-esbuild';
 import { playwrightLauncher } from '@web/test-runner-playwright';
 import { readmeSiteMiddleware } from './test/readme-site.mjs';
 import { shopifySiteMiddleware } from './test/shopify-site.mjs';
+import { reactSiteMiddleware } from './test/react-site.mjs';
 
 const ROOT = dirname(fileURLToPath(import.meta.url));
 const executablePath = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
@@ -44,7 +45,8 @@ export default {
   filterBrowserLogs: ({ args }) => !(typeof args[0] === 'string' && MEDIAPIPE_NOISE.test(args[0])),
   // /readme-site/: the README's pages built from the `npm pack` tarball, served untransformed (test/readme-site.mjs).
   // /shopify-site/: the Shopify app block rendered with liquidjs (test/shopify-site.mjs).
-  middleware: [readmeSiteMiddleware(ROOT), shopifySiteMiddleware(ROOT)],
+  // /react-site/: the React examples bundled with esbuild, React 18 and 19 (test/react-site.mjs).
+  middleware: [readmeSiteMiddleware(ROOT), shopifySiteMiddleware(ROOT), reactSiteMiddleware(ROOT)],
   plugins: [esbuildPlugin({ ts: true, target: 'es2022' })],
   browsers: [
     playwrightLauncher({

@@ -22,6 +22,7 @@ const ALLOWED: Record<string, readonly string[]> = {
   session: ['core', 'math', 'tracking', 'render', 'physics', 'items'],
   elements: ['core', 'math', 'tracking', 'render', 'physics', 'items', 'calibration', 'session', 'storage'],
   '(top)': ['core', 'math', 'tracking', 'render', 'physics', 'items', 'calibration', 'session', 'storage', 'elements'],
+  react: ['core', 'math', 'elements'], // truesize-tryon/react: a top layer, types of the element and its events
 };
 
 function files(dir: string): string[] {
