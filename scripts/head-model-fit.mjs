@@ -5,7 +5,7 @@
 // Writes src/render/head-model-data.ts (small data, not the mesh) and, with --png <dir>, renders of the
 // aligned head with the canonical face and the anchors as dots (front, side, top, back) to look at.
 //
-//   node scripts/head-model-fit.mjs [--head assets/media/occluder/jeeliz_head_occluder.obj]
+//   node scripts/head-model-fit.mjs [--head assets/models/jeeliz_head_occluder.obj]
 //        [--face assets/media/face_geometry/canonical_face_model.obj] [--png /tmp/shots]
 //
 // Alignment: a similarity transform (scale, rotation, translation) from head-model units to canonical mm,
@@ -19,7 +19,7 @@ import { join } from 'node:path';
 
 const args = process.argv.slice(2);
 const opt = (name, def) => { const i = args.indexOf(name); return i >= 0 ? args[i + 1] : def; };
-const HEAD = opt('--head', existsOr(['assets/media/occluder/jeeliz_head_occluder.obj', '../shared/media/occluder/jeeliz_head_occluder.obj']));
+const HEAD = opt('--head', existsOr(['assets/models/jeeliz_head_occluder.obj', 'assets/media/occluder/jeeliz_head_occluder.obj', '../shared/media/occluder/jeeliz_head_occluder.obj']));
 const FACE_OBJ = opt('--face', existsOr(['assets/media/face_geometry/canonical_face_model.obj', '../shared/media/face_geometry/canonical_face_model.obj']));
 const PNG = opt('--png', null);
 const OUT = opt('--out', 'src/render/head-model-data.ts');
@@ -224,12 +224,9 @@ console.log(`ears: ${earL.count} / ${earR.count} vertices beyond the skull line`
 let crown = V[0];
 for (const p of V) if (p[1] > crown[1]) crown = p;
 
-// Hat line: the plane 13 mm above the mean ear top, tilted front-up like a worn sweatband: it passes
-// 13 mm above both ear tops and, at the front, through the midline forehead 25 mm above the nose bridge
-// landmark 168's height... we use a plane through the points 13 mm above the ear tops, and the front of
-// the head at the height of the canonical forehead top (landmark 10) minus 15 mm (just below the hairline,
-// above the brow ridge), which sets the forward tilt.
-const earTopMid = mul(add(earL.top, earR.top), 0.5);
+// Hat line: where a sweatband sits. The plane through the points 13 mm above both ear tops and the front
+// of the head on the midline at the height of the canonical forehead top (landmark 10) minus 15 mm (below
+// the hairline, above the brow ridge), which tilts it front-up like a worn hat (lower at the back).
 const sideL = add(earL.top, [0, 13, 0]);
 const sideR = add(earR.top, [0, 13, 0]);
 const frontY = C[LM.foreheadTop][1] - 15;
@@ -243,9 +240,8 @@ if (normal[1] < 0) normal = mul(normal, -1);
 const planePt = mul(add(add(sideL, sideR), frontPt), 1 / 3);
 // Intersection of the head mesh with the plane: a polyline of triangle-edge crossings, then its outer
 // loop (the convex hull in the plane: a tape or a sweatband bridges hollows).
-const e1 = unit(cross(normal, [0, 0, 1]).map((x) => -x)); // roughly +x in the plane
-const e2 = unit(cross(e1, normal)); // roughly -z ... fix orientation below
-const ePlaneZ = dot(e2, [0, 0, 1]) < 0 ? mul(e2, -1) : e2; // +z (front) in the plane
+// In-plane axes: ePlaneZ is +z (the front) projected on the plane, ePlaneX completes (x, normal, z).
+const ePlaneZ = unit(sub([0, 0, 1], mul(normal, normal[2])));
 const ePlaneX = unit(cross(normal, ePlaneZ)); // completes a right-handed (x, normal, z) frame
 const cuts = [];
 for (const [i, j, l] of head.t) {

@@ -1,5 +1,6 @@
 // The head occluder's generic head model on real photos (real MediaPipe, real WebGL, glasses mounted
-// through <tryon-viewer>): on a turned face the far temple is hidden and the near one drawn; on frontal
+// through <tryon-viewer>): on turned faces (23-34 deg yaw by MediaPipe's pose: two photos and two faces
+// cropped from the group photo) the far temple is hidden and the near one drawn; on frontal
 // faces both temples are drawn; the frame front is never cut over the face (renders with and without the
 // head occluder compared over the front's pixels); the head model downloads once, when the glasses are
 // mounted. Each case also renders with the head model swapped for the old ellipsoid and logs both.
@@ -23,6 +24,11 @@ const TURNED = [
   [`${FACES}face_threequarter_backlit_cc0.png`, 'threequarter'], // yaw about -32 deg (media MANIFEST)
   ['/assets/media/hands/hands_wristband_face_glasses_videoframe.jpg', 'wristband'], // about 35 deg
 ];
+// Two faces of the group photo (40-50 deg by eye in the media MANIFEST; MediaPipe's pose says 23 deg, the
+// photo looks down on them), each cropped out ([x, y, width, height] in the photo's pixels) so that the
+// viewer tracks that face: larger faces, and an earring on the woman's near ear.
+const GROUP = `${FACES}faces_group_threequarter_glasses_pexels.jpeg`;
+const GROUP_CROPS = [[[860, 170, 400, 360], 'group-right-man'], [[20, 120, 380, 360], 'group-left-woman']];
 const HEAD_MODEL_FILE = 'jeeliz_head_occluder.obj';
 // MediaPipe's face oval (FACEMESH_FACE_OVAL), in order round the face.
 const FACE_OVAL = [10, 338, 297, 332, 284, 251, 389, 356, 454, 323, 361, 288, 397, 365, 379, 378, 400, 377, 152, 148, 176, 149, 150, 136, 172, 58, 132, 93, 234, 127, 162, 21, 54, 103, 67, 109];
@@ -36,6 +42,20 @@ const glasses = {
 
 function headModelRequests() {
   return performance.getEntriesByType('resource').filter((e) => e.name.endsWith(HEAD_MODEL_FILE)).length;
+}
+
+/** A crop of a photo as a blob URL (PNG). */
+async function cropUrl(url, [x, y, w, h]) {
+  const img = await loadImage(url);
+  const canvas = new OffscreenCanvas(w, h);
+  canvas.getContext('2d').drawImage(img, x, y, w, h, 0, 0, w, h);
+  return URL.createObjectURL(await canvas.convertToBlob({ type: 'image/png' }));
+}
+
+/** The head's yaw in degrees: the angle of its forward axis (model +z) from the camera's -z, about y. */
+function yawDeg(face) {
+  const r = face.pose.rotation;
+  return (Math.atan2(r[2], -r[8]) * 180) / Math.PI;
 }
 
 async function tryOn(url) {
@@ -223,9 +243,13 @@ describe('the generic head occluder on real photos (real MediaPipe, real WebGL)'
     });
   }
 
-  for (const [url, shot] of TURNED) {
-    it(`${shot} (yaw about 32-35 deg): far temple hidden, near temple drawn, the front not cut over the cheek`, async () => {
-      const { viewer, img } = await tryOn(url);
+  const turned = [
+    ...TURNED.map(([url, shot]) => [() => url, shot, 25]), // MediaPipe: -34 and 28 deg
+    ...GROUP_CROPS.map(([box, shot]) => [() => cropUrl(GROUP, box), shot, 18]), // MediaPipe: -23 and 23 deg
+  ];
+  for (const [source, shot, minYaw] of turned) {
+    it(`${shot} (yaw over ${minYaw} deg): far temple hidden, near temple drawn, the front not cut over the cheek`, async () => {
+      const { viewer, img } = await tryOn(await source());
       try {
         await screenshot(viewer, img, shot);
         await screenshot(viewer, img, shot, true);
@@ -236,8 +260,10 @@ describe('the generic head occluder on real photos (real MediaPipe, real WebGL)'
         const r = {};
         for (const head of ['model', 'ellipsoid', 'none']) r[head] = { near: partPixels(viewer, `temple-${near}`, head).length, far: partPixels(viewer, `temple-${far}`, head).length };
         const holes = frontHoles(viewer, img);
-        console.log(`${shot}: near ${near}; temple px near/far: head model ${r.model.near}/${r.model.far}, ellipsoid ${r.ellipsoid.near}/${r.ellipsoid.far}, ` +
+        const yaw = yawDeg(viewer.frameState.face);
+        console.log(`${shot}: yaw ${yaw.toFixed(1)} deg; near ${near}; temple px near/far: head model ${r.model.near}/${r.model.far}, ellipsoid ${r.ellipsoid.near}/${r.ellipsoid.far}, ` +
           `no head occluder ${r.none.near}/${r.none.far}; ${holesLog(holes)}`);
+        assert(Math.abs(yaw) > minYaw, `the head is turned ${yaw.toFixed(1)} deg (over ${minYaw} expected)`);
         assert(r.none.far > 20, `without a head occluder the far temple shows (${r.none.far} px): the case tests something`);
         assert(r.model.far < r.none.far * 0.15, `the head model hides the far temple (${r.model.far} of ${r.none.far} px left)`);
         assert(r.model.near > r.none.near * 0.6, `the head model leaves the near temple drawn (${r.model.near} of ${r.none.near} px)`);
