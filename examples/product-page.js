@@ -1,7 +1,7 @@
 // Product page: mounts the product in <tryon-viewer>, shows the live fit, and falls back to sample photos
 // when there is no camera. Uses only the SDK's public element API and events.
 import { registerItemType } from 'truesize-tryon';
-import { findProduct, formatPrice, headRange, maskFits, maskWidth, presentMedia, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
+import { findProduct, formatPrice, handSamplePhotos, headRange, maskFits, maskWidth, presentMedia, ringDiameter, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
 
 // Headbands are not built into the SDK: a third-party plugin (plugins/headband/headband.js) handles them,
 // loaded only when a headband is mounted. product.html's import map points 'truesize-tryon' (and the
@@ -10,9 +10,10 @@ registerItemType('headband', () => import('./plugins/headband/headband.js').then
 
 const $ = (id) => document.getElementById(id);
 // Sample media that is installed (files only a mirror provides may be absent: see presentMedia).
-const samplePhotos = await presentMedia(allSamplePhotos);
-const samples = [...samplePhotos, ...(await presentMedia(sampleClips))];
 const product = findProduct(new URLSearchParams(location.search).get('id') ?? '');
+// Rings go on a hand: their samples are hand photos.
+const samplePhotos = await presentMedia(product?.type === 'ring' ? handSamplePhotos : allSamplePhotos);
+const samples = product?.type === 'ring' ? samplePhotos : [...samplePhotos, ...(await presentMedia(sampleClips))];
 
 const SCALE_NAMES = { iris: 'your iris (average size)', card: 'a bank card', profile: 'your saved profile', prior: 'an average face' };
 const INTRINSICS_NAMES = {
@@ -64,6 +65,34 @@ const KINDS = {
     ],
     showSize() {
       $('fit-frame').textContent = '–';
+    },
+  },
+  // Rings (built in, docs/items/ring.md): a size is an inner diameter from the product's size system; the
+  // fit panel shows the finger's breadth measured at the ring position and the size it suggests.
+  ring: {
+    setup(p) {
+      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
+      if (crumb) Object.assign(crumb, { textContent: 'Rings', href: './index.html#rings' });
+      $('size-table').querySelector('caption').textContent = `Ring sizes (${(p.sizeSystem ?? 'us').toUpperCase()}): inner diameter and circumference`;
+      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Inner diameter</th><th scope="col">Inner circumference</th></tr>';
+      $('prompt').querySelector('p').textContent = 'Hold up your hand, palm or back to the camera, to see this ring on your ring finger, life-size. Or start with a sample photo.';
+      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
+      label('fit-face', 'Finger breadth');
+      label('fit-frame', 'Ring inner diameter');
+      label('fit-diff', 'Suggested size');
+      $('fit-pd').hidden = true;
+      $('fit-pd').previousElementSibling.hidden = true;
+      $('fit-note').textContent = 'Your ring finger is measured across, at the base, with the palm or the back of the hand facing the camera. An average hand size sets the scale (about ±7 %, a size and a half) unless you measure with a card.';
+    },
+    cells: (p, s) => [`${ringDiameter(p.sizeSystem, s.size).toFixed(2)} mm`, `${(Math.PI * ringDiameter(p.sizeSystem, s.size)).toFixed(1)} mm`],
+    facts: (p, s) => [
+      ['Selected', `${s.label ?? `${(p.sizeSystem ?? 'us').toUpperCase()} ${s.size}`}`],
+      ['Inner diameter', `${ringDiameter(p.sizeSystem, s.size).toFixed(2)} mm`],
+      ['Band', `${p.band?.width ?? 3} mm wide, ${p.band?.profile ?? 'comfort'}`],
+      ['Stone', p.stone ? `${p.stone.diameter} mm` : 'none'],
+    ],
+    showSize(p, s) {
+      $('fit-frame').textContent = `${ringDiameter(p.sizeSystem, s.size).toFixed(2)} mm`;
     },
   },
   // Earrings (built in, docs/items/earrings.md): a size is the drop length and width; no fit report.
@@ -148,7 +177,7 @@ function init(p) {
   document.title = `Try on ${p.name} · TrueSize Optics`;
   $('crumb').textContent = p.name;
   $('product-name').textContent = p.name;
-  $('product-colour').textContent = p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : p.type === 'mask' ? `face mask · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  $('product-colour').textContent = p.type === 'ring' ? `ring · ${p.colourName}` : p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : p.type === 'mask' ? `face mask · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
   const kind = KINDS[p.type] ?? KINDS.glasses;
   kind.setup(p);
   $('product-price').textContent = formatPrice(p.price);
@@ -208,9 +237,25 @@ function init(p) {
     for (const id of ['fit-face', 'fit-pd', 'fit-diff', 'fit-scale']) $(id).textContent = '–';
     $('fit-hint').textContent = '';
   }
+  // The ring's fit report (docs/items/ring.md): the finger's breadth +/- one sigma, the size it suggests.
+  function showRingFit(f) {
+    const m = f.measures;
+    const u = f.uncertainty?.fingerBreadth;
+    $('fit-face').textContent = Number.isFinite(u) ? `${mm(m.fingerBreadth, 1)} ± ${u.toFixed(1)} mm` : mm(m.fingerBreadth, 1);
+    $('fit-frame').textContent = mm(m.sizeDiameter, 2);
+    const rec = p.sizes.find((s) => s.id === f.recommendedSize);
+    $('fit-diff').textContent = rec ? `${(p.sizeSystem ?? 'us').toUpperCase()} ${rec.size}` : '–';
+    // The hand's own scale (the advice names it; f.scaleSource is the face's).
+    $('fit-scale').textContent = /card/.test(f.advice ?? '') && !/hold a card/.test(f.advice ?? '') ? 'a bank card' : /saved hand/.test(f.advice ?? '') ? 'your saved profile' : 'an average hand';
+    const hint = $('fit-hint');
+    hint.textContent = f.advice ?? '';
+    hint.className = f.fit === 'small' ? 'fit-hint narrow' : f.fit === 'large' ? 'fit-hint wide' : 'fit-hint';
+  }
+
   let lastFitPaint = 0;
   viewer.addEventListener('tryon-fit', (e) => {
     if (p.type === 'headband') return showHeadbandFit(e.detail);
+    if (p.type === 'ring') return showRingFit(e.detail);
     if (p.type === 'mask') return showMaskFit(e.detail);
     const f = smooth(e.detail);
     const now = performance.now();

@@ -202,6 +202,35 @@ export const products = [
     sizes: [{ id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L', width: 192 }],
     defaultSize: 'M',
   },
+  // Rings (built in, docs/items/ring.md): sizes in the shop's ring size system; the ring goes on the ring
+  // finger and the viewer measures the finger from the person mask.
+  {
+    type: 'ring',
+    id: 'aurum-solitaire',
+    name: 'Aurum',
+    units: 'mm',
+    price: 249,
+    colourName: 'Yellow gold, white stone',
+    description: 'A comfort-fit gold band with a 5 mm stone in four prongs. US sizes 5 to 9 in half sizes.',
+    sizeSystem: 'us',
+    band: { width: 2.2, thickness: 1.6, profile: 'comfort', color: '#e2b94c' },
+    stone: { diameter: 5, color: '#f4f8ff', setting: 'prongs' },
+    sizes: [5, 5.5, 6, 6.5, 7, 7.5, 8, 8.5, 9].map((n) => ({ id: `us-${n}`, size: n })),
+    defaultSize: 'us-6',
+  },
+  {
+    type: 'ring',
+    id: 'plain-band-eu',
+    name: 'Linea',
+    units: 'mm',
+    price: 119,
+    colourName: 'Brushed silver',
+    description: 'A flat 4 mm band in brushed silver, sized in EU (inner circumference in mm).',
+    sizeSystem: 'eu',
+    band: { width: 4, thickness: 1.8, profile: 'flat', color: '#c9ccd1', roughness: 0.45 },
+    sizes: [48, 50, 52, 54, 56, 58, 60].map((n) => ({ id: `eu-${n}`, size: n })),
+    defaultSize: 'eu-52',
+  },
 ];
 
 /** Accessory types the SDK will support; glasses (built in) and headbands (a plugin) can be tried on today. */
@@ -211,7 +240,7 @@ export const categories = [
   { id: 'masks', name: 'Face masks', available: true, blurb: 'Cloth and pleated masks by width, fitted to your face as it moves.' },
   { id: 'hats', name: 'Hats', available: false, blurb: 'Caps and hats sized to your head circumference.' },
   { id: 'earrings', name: 'Earrings', available: true, blurb: 'Studs and drops at their true length, with natural swing.' },
-  { id: 'rings', name: 'Rings', available: false, blurb: 'Rings on your own hand, with your ring size measured.' },
+  { id: 'rings', name: 'Rings', available: true, blurb: 'Rings on your own hand, with your ring size measured.' },
   { id: 'watches', name: 'Watches', available: false, blurb: 'Watch faces at their real case diameter on your wrist.' },
 ];
 
@@ -224,6 +253,21 @@ export const samplePhotos = [
   // A frame cut from a clip: no public origin, only a mirror has it (optional: left out when absent).
   { file: 'face_dim_darkbg_videoframe.jpg', label: 'Dim room, dark background', licence: 'Apache-2.0', optional: true },
 ].map((p) => ({ ...p, url: `/assets/media/faces/${p.file}` }));
+
+/** Sample hand photos for rings (assets/media/hands; see assets/media/MANIFEST). */
+export const handSamplePhotos = [
+  { file: 'hands_dorsal_spread.jpg', label: 'Two hands, backs to the camera', licence: 'see MANIFEST' },
+  { file: 'hand_palm_open_wrist_videoframe.jpg', label: 'Open hand, palm to the camera', licence: 'see MANIFEST' },
+  { file: 'hand_test_image.jpg', label: 'Thumbs up', licence: 'see MANIFEST' },
+].map((p) => ({ ...p, url: `/assets/media/hands/${p.file}` }));
+
+/** A ring size's inner diameter in mm, from its system (the published formulas the SDK uses, docs/items/ring.md). */
+export function ringDiameter(system, size) {
+  if (system === 'eu') return size / Math.PI;
+  if (system === 'jp') return 13 + (size - 1) / 3;
+  if (system === 'uk') return (37.8 + Math.PI * 0.4064 * ('ABCDEFGHIJKLMNOPQRSTUVWXYZ'.indexOf(String(size)[0]) + (/½|1\/2|\.5/.test(String(size)) ? 0.5 : 0))) / Math.PI;
+  return 11.63 + 0.8128 * Number(size);
+}
 
 /** A sample clip for photo mode (plays in a <video>; the viewer tracks every frame). */
 export const sampleClips = [

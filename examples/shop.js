@@ -1,5 +1,5 @@
 // The shop front: product cards per accessory type, from products.js.
-import { categories, formatPrice, headRange, maskFits, maskWidth, products, sizeCode } from './products.js';
+import { categories, formatPrice, headRange, maskFits, maskWidth, products, ringDiameter, sizeCode } from './products.js';
 import { frameSvg } from './frame-art.js';
 
 const el = (tag, props = {}, ...children) => {
@@ -162,6 +162,26 @@ function earringCard(p) {
 
 document.getElementById('earring-grid')?.append(...products.filter((p) => p.type === 'earrings').map(earringCard));
 
+/** A ring card: the sizes with their inner diameters (ringDiameter, products.js). */
+function ringCard(p) {
+  const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
+  const art = el('div', { className: 'art', ariaHidden: 'true' }, icon('rings'));
+  const href = `./product.html?id=${encodeURIComponent(p.id)}`;
+  const system = (p.sizeSystem ?? 'us').toUpperCase();
+  const sizes = el('ul', { className: 'sizes', ariaLabel: 'Sizes' },
+    ...p.sizes.map((s) => el('li', { title: `${ringDiameter(p.sizeSystem, s.size).toFixed(2)} mm inside` }, `${system} ${s.size}`)));
+  const body = el('div', { className: 'body' },
+    el('div', { className: 'title' }, el('h3', { id: `t-${p.id}` }, p.name), el('span', { className: 'price' }, formatPrice(p.price))),
+    el('p', { className: 'meta' }, `ring · ${p.colourName}`),
+    el('p', { className: 'meta' }, `Default ${system} ${def.size}: ${ringDiameter(p.sizeSystem, def.size).toFixed(2)} mm inside`),
+    sizes,
+    el('div', { className: 'actions' }, el('a', { className: 'button', href, ariaLabel: `Try on ${p.name}` }, 'Try on')),
+  );
+  const card = el('li', { className: 'card' }, art, body);
+  card.setAttribute('aria-labelledby', `t-${p.id}`);
+  return card;
+}
+document.getElementById('ring-grid')?.append(...products.filter((p) => p.type === 'ring').map(ringCard));
 document.getElementById('soon-grid').append(...categories.filter((c) => !c.available).map(soonCard));
 
 // The hero: one frame in its three sizes, drawn on a common scale.

@@ -10,4 +10,5 @@ export const BUILTIN_ITEM_TYPES: Readonly<Record<string, ItemPluginLoader>> = {
   glasses: () => import('./glasses/index.js').then((m) => m.default),
   hat: () => import('./hat/index.js').then((m) => m.default),
   mask: () => import('./mask/index.js').then((m) => m.default),
+  ring: () => import('./ring/index.js').then((m) => m.default),
 };
