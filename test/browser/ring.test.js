@@ -232,7 +232,13 @@ describe('ring on real photos', function () {
     await settle(viewer, { ready: handReady, timeoutMs: 120000 });
     const fit = viewer.fitReport;
     const state = viewer.frameState;
-    results.push({ fit, mask: state.segmentation ? `${state.segmentation.width}x${state.segmentation.height}` : null });
+    // What the mask holds on the hand: its confidence at the hand's landmarks and its mean elsewhere.
+    const seg = state.segmentation;
+    const at = (q) => seg.data[Math.min(seg.height - 1, Math.round((q.y * seg.height) / state.imageSize.height)) * seg.width + Math.min(seg.width - 1, Math.round((q.x * seg.width) / state.imageSize.width))];
+    const onHand = state.hands[0] ? state.hands[0].landmarks.map(at) : [];
+    let sum = 0;
+    for (const v of seg.data) sum += v;
+    results.push({ fit, mask: `${seg.width}x${seg.height}`, maskOnHandLandmarks: onHand, maskMean: +(sum / seg.data.length).toFixed(1) });
     if (!fit) {
       // The person mask did not give two clear finger edges (docs/items/ring.md, Measurement): no report,
       // rather than a guess. The hand must still be tracked and the mask present.
