@@ -23,7 +23,16 @@ const minify = () => terser({ ecma: 2022, module: true, compress: { passes: 2 } 
 const external = (id) => id === 'three' || id.startsWith('three/');
 // ammo.js (the physics engine, loaded only for items with physics) is an Emscripten UMD script: commonjs turns
 // it into a module with a default export (its node-only branch's fs/path requires stay unresolved, never run).
-const ammo = () => commonjs({ include: /node_modules\/ammojs-typed\//, ignore: ['fs', 'path', 'crypto'] });
+// Its Node-only branch's require("fs") / require("path") are replaced by empty objects: the branch never runs
+// in a browser, and a bare require() left in an ES module makes integrators' bundlers (esbuild, webpack) fail.
+const ammoNodeless = () => ({
+  name: 'ammo-nodeless',
+  transform(code, id) {
+    if (!/node_modules\/ammojs-typed\/.*\.js$/.test(id)) return null;
+    return { code: code.replace(/require\((["'])(fs|path)\1\)/g, '({})'), map: null };
+  },
+});
+const ammo = () => [ammoNodeless(), commonjs({ include: /node_modules\/ammojs-typed\//, ignore: ['fs', 'path', 'crypto'] })];
 // The one-file builds inline every dynamic import, which would put the physics engine (about 52 KB gzip of
 // ammo.js glue) into every page that pastes the script. Instead their physics loader imports dist/physics.js
 // (an ES module beside the script, like the workers) at run time, only when an item asks for physics.

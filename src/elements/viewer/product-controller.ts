@@ -73,7 +73,8 @@ export class ProductController {
       // Nothing left to try on (no previous product kept): say so on the viewer itself, so a page whose
       // script does not catch the rejection still leaves the shopper a message, not a bare camera.
       if (!session.product && e.code !== 'aborted') this.showMountError(e);
-      ctx.emitError(e);
+      // A mount superseded by a newer one is no error to report (as a cancelled calibrate() is not).
+      if (e.code !== 'aborted') ctx.emitError(e);
       throw e;
     }
     for (const id of [...this.fits.keys()]) if (!session.item(id)) this.fits.delete(id);
