@@ -1,0 +1,118 @@
+// The built-in hat plugin (src/items/hat/) on real photos through the viewer: real MediaPipe, real WebGL.
+// Pixel checks against references that do not come from the plugin: the head model's hat line
+// (truesize-tryon/plugin hatLine, the generic head aligned offline to the canonical face) for the depth,
+// MediaPipe's own landmarks, and the spec's sizes turned into millimetres here from the published US table
+// (pi x size inches). The hat line as the head turns: hat-turns.test.js. Screenshots: /tmp/shots/hat-*.png.
+import { hatLine } from '/dist/plugin.js';
+import { assert } from './helpers/assert.js';
+import {
+  CLOWN, FEDORA, FRONTAL, TURNED, drawn, eyes, landmark, onlyBack, pxScale, render, retrack, screenshot, tryOn, usMm, yawDeg,
+} from './helpers/hat.js';
+
+describe('hat plugin (built in): real photos, real MediaPipe, real WebGL', function () {
+  this.timeout(600000);
+
+  it('fedora, frontal photo: two sizes differ in brim width by their circumference ratio (within 3 %), at their real width', async () => {
+    const { viewer, img } = await tryOn(FRONTAL, FEDORA);
+    try {
+      const widths = {};
+      for (const id of ['s', 'l', 'm']) {
+        await retrack(viewer, () => viewer.setSize(id));
+        const d = drawn(render(viewer));
+        const face = viewer.frameState.face;
+        // The brim's widest points lie at the depth of the hat line's centre (the head model's, not the plugin's).
+        const z = hatLine(face).centre.z;
+        widths[id] = { px: d.box.maxX - d.box.minX + 1, z, fx: viewer.frameState.intrinsics.fx, scale: face.modelScale };
+        await screenshot(viewer, img, `fedora-frontal-${id}`);
+      }
+      await screenshot(viewer, img, 'fedora-frontal-m-no-occluders', { occluders: false });
+      const circ = { s: usMm(6.875), m: usMm(7.125), l: usMm(7.625) };
+      const ratio = widths.l.px / widths.s.px;
+      const want = circ.l / circ.s;
+      const s = pxScale(viewer, img);
+      const expectedPx = (id) => (290 * (circ[id] / circ.m) * widths[id].fx * s) / widths[id].z;
+      console.log(`fedora brim widths: S ${widths.s.px} px, M ${widths.m.px} px, L ${widths.l.px} px (model scales ${['s', 'm', 'l'].map((k) => widths[k].scale.toFixed(3)).join(', ')}); ` +
+        `L/S ${ratio.toFixed(4)} vs circumference ratio ${want.toFixed(4)} (${((ratio / want - 1) * 100).toFixed(2)} %); ` +
+        `M ${widths.m.px} px vs ${expectedPx('m').toFixed(1)} px expected from 290 mm at z ${widths.m.z.toFixed(0)} mm (${((widths.m.px / expectedPx('m') - 1) * 100).toFixed(1)} %)`);
+      assert(Math.abs(ratio / want - 1) < 0.03, `L/S brim width ratio ${ratio.toFixed(4)} within 3 % of ${want.toFixed(4)}`);
+      assert(Math.abs(widths.m.px / (widths.s.px * (circ.m / circ.s)) - 1) < 0.03, 'M/S too');
+      assert(Math.abs(widths.m.px / expectedPx('m') - 1) < 0.05, `M brim ${widths.m.px} px within 5 % of ${expectedPx('m').toFixed(1)} px`);
+      // The hat sits on the head: nothing over the eyes, its crown over the hairline.
+      const d = drawn(render(viewer));
+      assert(d.countIn(eyes(viewer, img)) === 0, `no hat pixel over the eyes (${d.countIn(eyes(viewer, img))})`);
+      assert(d.box.minY < landmark(viewer, img, 10).y - 40, 'the crown rises above the hairline');
+      // The fit report: an estimate with its uncertainty, a verdict only beyond it.
+      const fit = viewer.fitReport;
+      console.log(`fedora fit (camera): ${JSON.stringify(fit)}`);
+      assert(fit.measures.headCircumference > 500 && fit.measures.headCircumference < 620, `head ${fit.measures.headCircumference} mm`);
+      assert(fit.uncertainty.headCircumference >= 14, `uncertainty ${fit.uncertainty.headCircumference} mm (frontal only: at least 14)`);
+      assert(Math.abs(fit.measures.sizeCircumference - circ.m) < 0.5, 'the size\'s circumference');
+      assert(/from the camera/.test(fit.advice) && /tape/.test(fit.advice), fit.advice);
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('fedora: the back of the crown and of the brim behind the head is hidden (frontal and turned)', async () => {
+    for (const [name, url] of [['frontal', FRONTAL], ['turned', TURNED]]) {
+      const { viewer, img } = await tryOn(url, FEDORA);
+      try {
+        await screenshot(viewer, img, `fedora-${name}`);
+        await screenshot(viewer, img, `fedora-${name}-no-occluders`, { occluders: false });
+        const restore = onlyBack(viewer, FEDORA.id);
+        let back, bareBack;
+        try {
+          await screenshot(viewer, img, `fedora-${name}-back-only-no-occluders`, { occluders: false });
+          back = drawn(render(viewer));
+          bareBack = drawn(render(viewer, { occluders: false }));
+        } finally {
+          restore();
+        }
+        // The head in the image: between the ear-level silhouette points, from the hairline (10) down to the chin.
+        const lm = (id) => landmark(viewer, img, id);
+        const face = { minX: Math.min(lm(234).x, lm(454).x), maxX: Math.max(lm(234).x, lm(454).x), minY: lm(10).y, maxY: lm(152).y };
+        const inFace = back.countIn(face), bareInFace = bareBack.countIn(face);
+        console.log(`fedora ${name} (yaw ${yawDeg(viewer.frameState.face).toFixed(1)} deg): back of the hat ${back.count} px drawn with occluders, ${bareBack.count} without; ` +
+          `over the face ${inFace} px with, ${bareInFace} without`);
+        assert(bareInFace > 200, `without occluders the back of the hat shows over the face (${bareInFace} px)`);
+        assert(inFace <= 0.02 * bareInFace, `with them it is hidden there (${inFace} px of ${bareInFace})`);
+        assert(back.count < bareBack.count, 'occluders hide part of the back in all');
+      } finally {
+        viewer.remove();
+      }
+    }
+  });
+
+  it('a tape-measured circumference decides the size: 60 cm in US 6 7/8 is too small, recommends US 7 5/8', async () => {
+    const { viewer, img } = await tryOn(FRONTAL, { ...FEDORA, defaultSize: 's', fit: { headCircumference: 600 } });
+    try {
+      await screenshot(viewer, img, 'fedora-frontal-s-taped-600');
+      const fit = viewer.fitReport;
+      console.log(`fedora fit (tape 600 mm, size S): ${JSON.stringify(fit)}`);
+      assert(fit.fit === 'small', `verdict ${fit.fit}`);
+      assert(fit.recommendedSize === 'l', `recommended ${fit.recommendedSize}`);
+      assert(fit.measures.tapeMeasured === 1 && fit.uncertainty.headCircumference === 5, 'tape, 5 mm');
+      assert(Math.abs(fit.measures.ease - (usMm(6.875) - 600)) < 0.5, `ease ${fit.measures.ease} mm (tight)`);
+    } finally {
+      viewer.remove();
+    }
+  });
+
+  it('glTF clown hat (CC BY, PatelDev; units unknown, opening measured): drawn on the head, scaled to the size', async () => {
+    for (const [name, url] of [['frontal', FRONTAL], ['turned', TURNED]]) {
+      const { viewer, img } = await tryOn(url, CLOWN);
+      try {
+        await screenshot(viewer, img, `clown-${name}`);
+        const d = drawn(render(viewer));
+        const brow = (landmark(viewer, img, 105).y + landmark(viewer, img, 334).y) / 2;
+        console.log(`clown ${name}: ${d.count} px, x ${d.box.minX}..${d.box.maxX}, y ${d.box.minY}..${d.box.maxY} (brows ${brow.toFixed(0)})`);
+        assert(d.count > 2000, `drawn (${d.count} px)`);
+        assert(d.countIn(eyes(viewer, img)) === 0, `nothing over the eyes (${d.countIn(eyes(viewer, img))} px)`);
+        const model = viewer.stage.root.getObjectByName('hat-model');
+        assert(model && Math.abs(model.scale.x - 1) > 0.5, `the model is scaled to the size (x ${model?.scale.x.toFixed(1)})`);
+      } finally {
+        viewer.remove();
+      }
+    }
+  });
+});
