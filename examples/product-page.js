@@ -1,7 +1,7 @@
 // Product page: mounts the product in <tryon-viewer>, shows the live fit, and falls back to sample photos
 // when there is no camera. Uses only the SDK's public element API and events.
 import { registerItemType } from 'truesize-tryon';
-import { findProduct, formatPrice, handSamplePhotos, headRange, maskFits, maskWidth, presentMedia, ringDiameter, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
+import { findProduct, formatPrice, handSamplePhotos, hatCircumference, hatRange, headRange, maskFits, maskWidth, presentMedia, ringDiameter, sampleClips, samplePhotos as allSamplePhotos, sizeCode } from './products.js';
 
 // Headbands are not built into the SDK: a third-party plugin (plugins/headband/headband.js) handles them,
 // loaded only when a headband is mounted. product.html's import map points 'truesize-tryon' (and the
@@ -67,6 +67,61 @@ const KINDS = {
       $('fit-frame').textContent = '–';
     },
   },
+  // Hats (built in, docs/items/hat.md): a size is a head circumference (US/UK fitted, letter, cm); the fit
+  // panel shows the head circumference the camera estimates (with its uncertainty) or the shopper's tape.
+  hat: {
+    setup(p) {
+      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
+      if (crumb) Object.assign(crumb, { textContent: 'Hats', href: './index.html#hats' });
+      $('size-table').querySelector('caption').textContent = 'Hat sizes and the head circumferences they fit';
+      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Hat (sweatband)</th><th scope="col">Fits heads</th></tr>';
+      $('prompt').querySelector('p').textContent = 'Use your camera to see this hat on your head, life-size. Or start with one of our sample photos.';
+      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
+      const hide = (id) => { $(id).hidden = true; $(id).previousElementSibling.hidden = true; };
+      label('fit-face', 'Your head (round)');
+      label('fit-frame', 'Hat size');
+      label('fit-diff', 'Ease');
+      hide('fit-pd');
+      $('fit-note').textContent = 'A camera sees your face, not the back of your head: it can only estimate your head circumference to about ±1.5 cm (one and a half sizes). A tape measure round your head, just above the ears and across the forehead, is exact.';
+    },
+    cells: (p, s) => [`${(hatCircumference(hatSized(p, s)) / 10).toFixed(1)} cm`, hatRange(hatSized(p, s))],
+    facts: (p, s) => [
+      ['Selected', `${s.label ?? s.size ?? s.id}`],
+      ['Hat circumference', `${(hatCircumference(hatSized(p, s)) / 10).toFixed(1)} cm`],
+      ['Fits heads', hatRange(hatSized(p, s))],
+      ['Style', p.model ? '3D model' : p.hat?.shape ?? 'fedora'],
+    ],
+    showSize(p, s) {
+      $('fit-frame').textContent = `${(hatCircumference(hatSized(p, s)) / 10).toFixed(1)} cm`;
+    },
+  },
+  // Face masks (built in, docs/items/mask.md): a size is the mask's flat width; the fit panel compares it
+  // with the width the shopper's face takes.
+  mask: {
+    setup(p) {
+      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
+      if (crumb) Object.assign(crumb, { textContent: 'Face masks', href: './index.html#masks' });
+      $('size-table').querySelector('caption').textContent = 'Mask widths (laid flat) and the face breadths they fit';
+      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Mask width</th><th scope="col">Fits faces about</th></tr>';
+      $('prompt').querySelector('p').textContent = 'Use your camera to see this mask on your face, life-size. Or start with one of our sample photos.';
+      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
+      const hide = (id) => { $(id).hidden = true; $(id).previousElementSibling.hidden = true; };
+      label('fit-face', 'Face breadth');
+      label('fit-frame', 'Mask width');
+      label('fit-diff', 'Your face takes');
+      hide('fit-pd');
+      $('fit-note').textContent = 'Face breadth is measured at the ears, facing the camera. A mask that is too small stops short on your cheeks; one too large reaches round to your ears.';
+    },
+    cells: (p, s) => [`${maskWidth(s)} mm`, maskFits(s)],
+    facts: (p, s) => [
+      ['Selected', `${s.label ?? s.id} (${maskWidth(s)} mm)`],
+      ['Width (flat)', `${maskWidth(s)} mm`],
+      ['Fits faces about', maskFits(s)],
+    ],
+    showSize(p, s) {
+      $('fit-frame').textContent = `${maskWidth(s)} mm`;
+    },
+  },
   // Rings (built in, docs/items/ring.md): a size is an inner diameter from the product's size system; the
   // fit panel shows the finger's breadth measured at the ring position and the size it suggests.
   ring: {
@@ -124,34 +179,12 @@ const KINDS = {
       $('fit-frame').textContent = `${s.dropLength} mm`;
     },
   },
-  // Face masks (built in, docs/items/mask.md): a size is the mask's flat width; the fit panel compares it
-  // with the width the shopper's face takes.
-  mask: {
-    setup(p) {
-      const crumb = document.querySelector('.breadcrumb a[href$="#glasses"]');
-      if (crumb) Object.assign(crumb, { textContent: 'Face masks', href: './index.html#masks' });
-      $('size-table').querySelector('caption').textContent = 'Mask widths (laid flat) and the face breadths they fit';
-      $('size-table').querySelector('thead').innerHTML = '<tr><th scope="col">Size</th><th scope="col">Mask width</th><th scope="col">Fits faces about</th></tr>';
-      $('prompt').querySelector('p').textContent = 'Use your camera to see this mask on your face, life-size. Or start with one of our sample photos.';
-      const label = (id, text) => ($(id).previousElementSibling.textContent = text);
-      const hide = (id) => { $(id).hidden = true; $(id).previousElementSibling.hidden = true; };
-      label('fit-face', 'Face breadth');
-      label('fit-frame', 'Mask width');
-      label('fit-diff', 'Your face takes');
-      hide('fit-pd');
-      $('fit-note').textContent = 'Face breadth is measured at the ears, facing the camera. A mask that is too small stops short on your cheeks; one too large reaches round to your ears.';
-    },
-    cells: (p, s) => [`${maskWidth(s)} mm`, maskFits(s)],
-    facts: (p, s) => [
-      ['Selected', `${s.label ?? s.id} (${maskWidth(s)} mm)`],
-      ['Width (flat)', `${maskWidth(s)} mm`],
-      ['Fits faces about', maskFits(s)],
-    ],
-    showSize(p, s) {
-      $('fit-frame').textContent = `${maskWidth(s)} mm`;
-    },
-  },
 };
+/** A hat size with its system (the product's sizeSystem unless the size names its own). */
+const hatSized = (p, s) => ({ system: p.sizeSystem, ...s });
+/** Where this demo keeps the shopper's tape-measured head circumference (this page's own storage, not the SDK profile). */
+const HEAD_KEY = 'truesize-demo-head-circumference-mm';
+
 // Errors that calibrate() / measureCardScale() reject with; shown next to their button, not in the session box.
 const FLOW_ERRORS = new Set(['calibration-timeout', 'calibration-degenerate', 'scale-failed', 'invalid-argument', 'asset-load-failed', 'camera-unavailable']);
 const TILTS = [['left', '◀ left'], ['up', '▲ away'], ['down', '▼ towards'], ['right', 'right ▶']];
@@ -177,7 +210,7 @@ function init(p) {
   document.title = `Try on ${p.name} · TrueSize Optics`;
   $('crumb').textContent = p.name;
   $('product-name').textContent = p.name;
-  $('product-colour').textContent = p.type === 'ring' ? `ring · ${p.colourName}` : p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : p.type === 'mask' ? `face mask · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
+  $('product-colour').textContent = p.type === 'ring' ? `ring · ${p.colourName}` : p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'mask' ? `face mask · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : p.type === 'hat' ? `${p.model ? '3D' : p.hat?.shape ?? 'fedora'} hat · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
   const kind = KINDS[p.type] ?? KINDS.glasses;
   kind.setup(p);
   $('product-price').textContent = formatPrice(p.price);
@@ -237,26 +270,12 @@ function init(p) {
     for (const id of ['fit-face', 'fit-pd', 'fit-diff', 'fit-scale']) $(id).textContent = '–';
     $('fit-hint').textContent = '';
   }
-  // The ring's fit report (docs/items/ring.md): the finger's breadth +/- one sigma, the size it suggests.
-  function showRingFit(f) {
-    const m = f.measures;
-    const u = f.uncertainty?.fingerBreadth;
-    $('fit-face').textContent = Number.isFinite(u) ? `${mm(m.fingerBreadth, 1)} ± ${u.toFixed(1)} mm` : mm(m.fingerBreadth, 1);
-    $('fit-frame').textContent = mm(m.sizeDiameter, 2);
-    const rec = p.sizes.find((s) => s.id === f.recommendedSize);
-    $('fit-diff').textContent = rec ? `${(p.sizeSystem ?? 'us').toUpperCase()} ${rec.size}` : '–';
-    // The hand's own scale (the advice names it; f.scaleSource is the face's).
-    $('fit-scale').textContent = /card/.test(f.advice ?? '') && !/hold a card/.test(f.advice ?? '') ? 'a bank card' : /saved hand/.test(f.advice ?? '') ? 'your saved profile' : 'an average hand';
-    const hint = $('fit-hint');
-    hint.textContent = f.advice ?? '';
-    hint.className = f.fit === 'small' ? 'fit-hint narrow' : f.fit === 'large' ? 'fit-hint wide' : 'fit-hint';
-  }
-
   let lastFitPaint = 0;
   viewer.addEventListener('tryon-fit', (e) => {
     if (p.type === 'headband') return showHeadbandFit(e.detail);
-    if (p.type === 'ring') return showRingFit(e.detail);
     if (p.type === 'mask') return showMaskFit(e.detail);
+    if (p.type === 'hat') return showHatFit(e.detail);
+    if (p.type === 'ring') return showRingFit(e.detail);
     const f = smooth(e.detail);
     const now = performance.now();
     if (now - lastFitPaint < 200) return; // a readable rate; the event comes every frame
@@ -304,6 +323,69 @@ function init(p) {
     const hint = $('fit-hint');
     hint.textContent = f.advice ?? '';
     hint.className = f.fit === 'small' ? 'fit-hint narrow' : f.fit === 'large' ? 'fit-hint wide' : 'fit-hint';
+  }
+
+  // The ring's fit report (docs/items/ring.md): the finger's breadth +/- one sigma, the size it suggests.
+  function showRingFit(f) {
+    const m = f.measures;
+    const u = f.uncertainty?.fingerBreadth;
+    $('fit-face').textContent = Number.isFinite(u) ? `${mm(m.fingerBreadth, 1)} ± ${u.toFixed(1)} mm` : mm(m.fingerBreadth, 1);
+    $('fit-frame').textContent = mm(m.sizeDiameter, 2);
+    const rec = p.sizes.find((s) => s.id === f.recommendedSize);
+    $('fit-diff').textContent = rec ? `${(p.sizeSystem ?? 'us').toUpperCase()} ${rec.size}` : '–';
+    // The hand's own scale (the advice names it; f.scaleSource is the face's).
+    $('fit-scale').textContent = /card/.test(f.advice ?? '') && !/hold a card/.test(f.advice ?? '') ? 'a bank card' : /saved hand/.test(f.advice ?? '') ? 'your saved profile' : 'an average hand';
+    const hint = $('fit-hint');
+    hint.textContent = f.advice ?? '';
+    hint.className = f.fit === 'small' ? 'fit-hint narrow' : f.fit === 'large' ? 'fit-hint wide' : 'fit-hint';
+  }
+
+  // The hat's fit report (docs/items/hat.md): the head circumference (camera estimate +/- one sigma, or the
+  // tape), the ease of the selected size (+ loose, - tight), how sure, and the verdict beyond the uncertainty.
+  function showHatFit(f) {
+    const now = performance.now();
+    if (now - lastFitPaint < 200) return;
+    lastFitPaint = now;
+    const m = f.measures;
+    const u = f.uncertainty?.headCircumference;
+    $('fit-face').textContent = `${(m.headCircumference / 10).toFixed(1)} cm ${m.tapeMeasured ? '(tape)' : Number.isFinite(u) ? `± ${(u / 10).toFixed(1)} cm (camera)` : ''}`;
+    $('fit-frame').textContent = `${(m.sizeCircumference / 10).toFixed(1)} cm`;
+    $('fit-diff').textContent = `${Math.abs(Math.round(m.ease))} mm ${m.ease >= 0 ? 'loose' : 'tight'} · ${Math.round(m.fitProbabilityPercent)} % sure`;
+    $('fit-scale').textContent = SCALE_NAMES[f.scaleSource] ?? String(f.scaleSource);
+    const hint = $('fit-hint');
+    hint.textContent = f.advice ?? '';
+    hint.className = f.fit === 'small' ? 'fit-hint narrow' : f.fit === 'large' ? 'fit-hint wide' : 'fit-hint';
+  }
+  // The tape measure: typed in cm, kept on this device, passed to the hat as fit.headCircumference (mm).
+  if (p.type === 'hat') {
+    const stored = Number(localStorage.getItem(HEAD_KEY));
+    if (stored >= 450 && stored <= 700) p.fit = { ...p.fit, headCircumference: stored };
+    const form = document.createElement('form');
+    form.className = 'tape';
+    form.innerHTML = '<label>Your head, tape-measured: <input type="number" min="45" max="70" step="0.1" inputmode="decimal" aria-describedby="fit-note"> cm</label> <button type="submit" class="button small">Use</button> <button type="button" class="button small ghost">Clear</button>';
+    const input = form.querySelector('input');
+    if (p.fit?.headCircumference) input.value = (p.fit.headCircumference / 10).toFixed(1);
+    const remount = async () => {
+      if (!mounted) return;
+      await mounted.catch(() => undefined);
+      mounted = viewer.mount(p).then(() => viewer.setSize(selected)).catch((err) => { mounted = null; throw err; });
+    };
+    form.addEventListener('submit', (e) => {
+      e.preventDefault();
+      const cm = Number(input.value);
+      if (!(cm >= 45 && cm <= 70)) { $('fit-hint').textContent = 'A head circumference is 45-70 cm.'; return; }
+      localStorage.setItem(HEAD_KEY, String(Math.round(cm * 10)));
+      p.fit = { ...p.fit, headCircumference: Math.round(cm * 10) };
+      remount();
+    });
+    form.querySelector('button[type=button]').addEventListener('click', () => {
+      localStorage.removeItem(HEAD_KEY);
+      input.value = '';
+      const { headCircumference, ...rest } = p.fit ?? {};
+      p.fit = rest;
+      remount();
+    });
+    $('fit-hint').after(form);
   }
 
   // ---- session state ---------------------------------------------------------------------------------

@@ -3,7 +3,7 @@
 // shop-only fields (price, description, colourName, credit) that the SDK ignores.
 
 /** @type {Array<Record<string, any>>} */
-export const products = [
+const catalogue = [
   {
     type: 'glasses',
     id: 'metro-rectangle',
@@ -114,6 +114,92 @@ export const products = [
     ],
     defaultSize: 's-m',
   },
+  // Hats (built in: docs/items/hat.md). Sizes are head circumferences in the hat trade's systems: US fitted
+  // sizes ("7 1/8" = 56.9 cm; UK runs one eighth smaller), letters (S 54-55, M 56-57, L 58-59, XL 60-61 cm),
+  // centimetres, or `circumference` in mm. The hat's own measurements are mm at the reference size.
+  {
+    type: 'hat',
+    id: 'harbour-fedora',
+    name: 'Harbour',
+    units: 'mm',
+    price: 89,
+    colourName: 'Fawn felt, black ribbon',
+    description:
+      'A wool-felt fedora with a pinched teardrop crown and a 6 cm snap brim. Fitted sizes in eighths: ' +
+      'the fit panel estimates your head from the camera, or type your tape measure for the exact size.',
+    sizeSystem: 'us',
+    hat: { shape: 'fedora', color: '#8a6a48', bandColor: '#1d1a18', brimWidth: 285, crownHeight: 112, pinch: 14, crease: 22 },
+    sizes: [
+      { id: '6-7-8', size: '6 7/8', label: 'US 6 7/8' }, { id: '7', size: '7', label: 'US 7' }, { id: '7-1-8', size: '7 1/8', label: 'US 7 1/8' }, { id: '7-1-4', size: '7 1/4', label: 'US 7 1/4' },
+      { id: '7-3-8', size: '7 3/8', label: 'US 7 3/8' }, { id: '7-1-2', size: '7 1/2', label: 'US 7 1/2' }, { id: '7-5-8', size: '7 5/8', label: 'US 7 5/8' },
+    ],
+    defaultSize: '7-1-8',
+  },
+  {
+    type: 'hat',
+    id: 'fjord-beanie',
+    name: 'Fjord',
+    units: 'mm',
+    price: 29,
+    colourName: 'Brick red rib knit',
+    description: 'A chunky rib-knit beanie with a deep fold-up cuff. Letter sizes by head circumference.',
+    hat: { shape: 'beanie', color: '#b23a2e', bandColor: '#a3342a', crownHeight: 95, cuffHeight: 50 },
+    sizes: [
+      { id: 'S', system: 'letter', size: 'S', label: 'S' }, { id: 'M', system: 'letter', size: 'M', label: 'M' },
+      { id: 'L', system: 'letter', size: 'L', label: 'L' }, { id: 'XL', system: 'letter', size: 'XL', label: 'XL' },
+    ],
+    defaultSize: 'M',
+  },
+  {
+    type: 'hat',
+    id: 'jester-clown-hat',
+    name: 'Jester 3D',
+    units: 'mm',
+    price: 24,
+    colourName: 'Carnival colours, 3D model',
+    description:
+      'A three-horned jester hat as a 3D model (glTF). Its units are unknown, so the SDK measures the opening at its base ' +
+      'and scales it to each size\'s head circumference.',
+    model: { url: '/assets/media/products/mindar_hat_clown.glb', units: 'unknown' }, optional: true, // a mirror-only model: listed when installed
+    sizes: [{ id: 'M', system: 'letter', size: 'M', label: 'M' }, { id: 'L', system: 'letter', size: 'L', label: 'L' }],
+    defaultSize: 'M',
+    credit: {
+      text: 'This work is based on "Clown Hat" by PatelDev (sketchfab.com/PatelDev)',
+      licence: 'CC BY 4.0',
+      licenceUrl: 'https://creativecommons.org/licenses/by/4.0/',
+      source: 'https://sketchfab.com/3d-models/clown-hat-0f5ef2e6205c4b438c593a979a3ccdae',
+    },
+  },
+  // Face masks (built in: docs/items/mask.md). A size is the mask's flat width: the standard names take the
+  // SDK's widths (child 145, S 160, M 175, L 190 mm), or a size gives its own `width` in mm.
+  {
+    type: 'mask',
+    id: 'breeze-mask',
+    name: 'Breeze',
+    units: 'mm',
+    price: 9,
+    colourName: 'Sky blue pleated',
+    description:
+      'A three-layer pleated cotton mask with a soft nose wire, from the bridge of the nose to under the chin. ' +
+      'Four sizes by width: the fit panel says which one your face takes.',
+    material: { color: '#6f9fd8', pattern: 'pleated' },
+    sizes: [{ id: 'child', label: 'Child' }, { id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L' }],
+    defaultSize: 'M',
+  },
+  {
+    type: 'mask',
+    id: 'dots-mask',
+    name: 'Polka',
+    units: 'mm',
+    price: 12,
+    colourName: 'Navy polka print',
+    description:
+      'A printed cloth mask. The print is an image in the face mesh\'s UV layout (textures/mask-polka.svg, drawn for ' +
+      'this demo), so it sits on the face the way it was drawn.',
+    material: { texture: './textures/mask-polka.svg', roughness: 0.85 },
+    sizes: [{ id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L', width: 192 }],
+    defaultSize: 'M',
+  },
   // Earrings (built in: docs/items/earrings.md). A size is the drop length below the piercing and the width,
   // in mm; drops and hoops swing with the SDK's physics rig (ammo.js, loaded only for them), studs need none.
   {
@@ -126,7 +212,7 @@ export const products = [
     description:
       'Drop earrings as a detailed 3D model (glTF) that swing as you move your head. Two lengths.',
     // The model's units are unknown: it is scaled to each size's drop length.
-    earring: { style: 'drop', model: { url: '/assets/media/products/mindar_earring_jade.glb', units: 'unknown' } },
+    earring: { style: 'drop', model: { url: '/assets/media/products/mindar_earring_jade.glb', units: 'unknown' } }, optional: true, // mirror-only model
     sizes: [{ id: 'short', label: 'Short', dropLength: 28, width: 10 }, { id: 'long', label: 'Long', dropLength: 40, width: 14 }],
     defaultSize: 'short',
     credit: {
@@ -172,36 +258,6 @@ export const products = [
     sizes: [{ id: '4', label: '4 mm', dropLength: 4, width: 4 }, { id: '6', label: '6 mm', dropLength: 6, width: 6 }, { id: '8', label: '8 mm', dropLength: 8, width: 8 }],
     defaultSize: '6',
   },
-  // Face masks (built in: docs/items/mask.md). A size is the mask's flat width: the standard names take the
-  // SDK's widths (child 145, S 160, M 175, L 190 mm), or a size gives its own `width` in mm.
-  {
-    type: 'mask',
-    id: 'breeze-mask',
-    name: 'Breeze',
-    units: 'mm',
-    price: 9,
-    colourName: 'Sky blue pleated',
-    description:
-      'A three-layer pleated cotton mask with a soft nose wire, from the bridge of the nose to under the chin. ' +
-      'Four sizes by width: the fit panel says which one your face takes.',
-    material: { color: '#6f9fd8', pattern: 'pleated' },
-    sizes: [{ id: 'child', label: 'Child' }, { id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L' }],
-    defaultSize: 'M',
-  },
-  {
-    type: 'mask',
-    id: 'dots-mask',
-    name: 'Polka',
-    units: 'mm',
-    price: 12,
-    colourName: 'Navy polka print',
-    description:
-      'A printed cloth mask. The print is an image in the face mesh\'s UV layout (textures/mask-polka.svg, drawn for ' +
-      'this demo), so it sits on the face the way it was drawn.',
-    material: { texture: './textures/mask-polka.svg', roughness: 0.85 },
-    sizes: [{ id: 'S', label: 'S' }, { id: 'M', label: 'M' }, { id: 'L', label: 'L', width: 192 }],
-    defaultSize: 'M',
-  },
   // Rings (built in, docs/items/ring.md): sizes in the shop's ring size system; the ring goes on the ring
   // finger and the viewer measures the finger from the person mask.
   {
@@ -238,7 +294,7 @@ export const categories = [
   { id: 'glasses', name: 'Glasses', available: true, blurb: 'Optical frames and sunglasses, shown at their real width on your face.' },
   { id: 'headbands', name: 'Headbands', available: true, blurb: 'Elastic headbands sized by head circumference, drawn at the size you pick.' },
   { id: 'masks', name: 'Face masks', available: true, blurb: 'Cloth and pleated masks by width, fitted to your face as it moves.' },
-  { id: 'hats', name: 'Hats', available: false, blurb: 'Caps and hats sized to your head circumference.' },
+  { id: 'hats', name: 'Hats', available: true, blurb: 'Fedoras and beanies sized to your head circumference, with the size advice honest about what a camera can measure.' },
   { id: 'earrings', name: 'Earrings', available: true, blurb: 'Studs and drops at their true length, with natural swing.' },
   { id: 'rings', name: 'Rings', available: true, blurb: 'Rings on your own hand, with your ring size measured.' },
   { id: 'watches', name: 'Watches', available: false, blurb: 'Watch faces at their real case diameter on your wrist.' },
@@ -257,7 +313,7 @@ export const samplePhotos = [
 /** Sample hand photos for rings (assets/media/hands; see assets/media/MANIFEST). */
 export const handSamplePhotos = [
   { file: 'hands_dorsal_spread.jpg', label: 'Two hands, backs to the camera', licence: 'see MANIFEST' },
-  { file: 'hand_palm_open_wrist_videoframe.jpg', label: 'Open hand, palm to the camera', licence: 'see MANIFEST' },
+  { file: 'hand_palm_open_wrist_videoframe.jpg', label: 'Open hand, palm to the camera', licence: 'Apache-2.0', optional: true },
   { file: 'hand_test_image.jpg', label: 'Thumbs up', licence: 'see MANIFEST' },
 ].map((p) => ({ ...p, url: `/assets/media/hands/${p.file}` }));
 
@@ -279,16 +335,30 @@ export const sampleClips = [
  * files only a mirror provides (derived frames and clips) may be missing, and the demo leaves them out.
  * Without the list, optional items are left out and the rest kept (each has a public origin).
  */
-export async function presentMedia(items) {
-  let installed = null;
+async function installedFiles() {
   try {
     const res = await fetch('/assets/installed.json', { cache: 'no-cache' });
-    if (res.ok) installed = new Set((await res.json()).files);
+    if (res.ok) return new Set((await res.json()).files);
   } catch {
     /* no list: keep what has a public origin */
   }
+  return null;
+}
+
+export async function presentMedia(items) {
+  const installed = await installedFiles();
   return items.filter((item) => (installed ? installed.has(item.url.replace(/^\/assets\//, '')) : !item.optional));
 }
+
+/** The products whose model files are present (a product marked `optional` has a mirror-only model). */
+async function presentProducts(items) {
+  const installed = await installedFiles();
+  const modelOf = (p) => p.model?.url ?? p.earring?.model?.url ?? null;
+  return items.filter((p) => !p.optional || (installed !== null && installed.has(String(modelOf(p)).replace(/^\/assets\//, ''))));
+}
+
+/** The shop's catalogue as shown: every product whose files are installed. */
+export const products = await presentProducts(catalogue);
 
 export function findProduct(id) {
   return products.find((p) => p.id === id) ?? null;
@@ -318,4 +388,22 @@ export function maskFits(s) {
 /** A mask size's flat width, mm: its own, or the standard size's (docs/items/mask.md). */
 export function maskWidth(s) {
   return s.width ?? { child: 145, s: 160, m: 175, l: 190 }[(s.standard ?? s.id).toLowerCase()];
+}
+
+/** A hat size's head range, "56.4-57.4 cm" (docs/items/hat.md: US/UK fitted sizes fit +/- 5 mm, letters two whole cm). */
+export function hatRange(s) {
+  const c = hatCircumference(s);
+  const half = s.system === 'letter' ? 10 : 5;
+  return `${((c - half) / 10).toFixed(1)}-${((c + half) / 10).toFixed(1)} cm`;
+}
+
+/** A hat size's circumference in mm, from its system (the same published conversions the SDK uses). */
+export function hatCircumference(s) {
+  if (s.circumference) return s.circumference;
+  const system = s.system ?? 'us';
+  if (system === 'letter') return { S: 545, M: 565, L: 585, XL: 605 }[String(s.size).toUpperCase()];
+  if (system === 'cm') return s.size * 10;
+  const [whole, frac] = String(s.size).split(' ');
+  const n = Number(whole) + (frac ? Number(frac.split('/')[0]) / Number(frac.split('/')[1]) : 0);
+  return Math.PI * (system === 'uk' ? n + 1 / 8 : n) * 25.4;
 }

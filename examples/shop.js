@@ -1,5 +1,5 @@
 // The shop front: product cards per accessory type, from products.js.
-import { categories, formatPrice, headRange, maskFits, maskWidth, products, ringDiameter, sizeCode } from './products.js';
+import { categories, formatPrice, hatRange, headRange, maskFits, maskWidth, products, ringDiameter, sizeCode } from './products.js';
 import { frameSvg } from './frame-art.js';
 
 const el = (tag, props = {}, ...children) => {
@@ -161,7 +161,27 @@ function earringCard(p) {
 }
 
 document.getElementById('earring-grid')?.append(...products.filter((p) => p.type === 'earrings').map(earringCard));
+/** A hat card: the product's sizes with the head circumferences they fit (hatRange, products.js). */
+function hatCard(p) {
+  const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
+  const sized = (s) => ({ system: p.sizeSystem, ...s });
+  const art = el('div', { className: 'art', ariaHidden: 'true' }, icon('hats'));
+  const href = `./product.html?id=${encodeURIComponent(p.id)}`;
+  const sizes = el('ul', { className: 'sizes', ariaLabel: 'Sizes' },
+    ...p.sizes.map((s) => el('li', { title: `Fits heads ${hatRange(sized(s))} round` }, `${s.label ?? s.size ?? s.id}`)));
+  const body = el('div', { className: 'body' },
+    el('div', { className: 'title' }, el('h3', { id: `t-${p.id}` }, p.name), el('span', { className: 'price' }, formatPrice(p.price))),
+    el('p', { className: 'meta' }, `${p.model ? 'hat' : p.hat?.shape ?? 'fedora'} · ${p.colourName}`),
+    el('p', { className: 'meta' }, `Default ${def.label ?? def.size ?? def.id}: head ${hatRange(sized(def))}`),
+    sizes,
+    el('div', { className: 'actions' }, el('a', { className: 'button', href, ariaLabel: `Try on ${p.name}` }, 'Try on')),
+  );
+  const card = el('li', { className: 'card' }, art, body);
+  card.setAttribute('aria-labelledby', `t-${p.id}`);
+  return card;
+}
 
+document.getElementById('hat-grid')?.append(...products.filter((p) => p.type === 'hat').map(hatCard));
 /** A ring card: the sizes with their inner diameters (ringDiameter, products.js). */
 function ringCard(p) {
   const def = p.sizes.find((s) => s.id === p.defaultSize) ?? p.sizes[0];
