@@ -2,7 +2,7 @@
 // (scripts/serve.mjs on a free port) and headless system Chromium through playwright-core, with SwiftShader
 // WebGL and the fake camera playing the repository's 640x480 clip. See ../shared/TOOLCHAIN.md.
 import { spawn } from 'node:child_process';
-import { existsSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -10,6 +10,18 @@ import { chromium } from 'playwright-core';
 export const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 export const FAKE_CAMERA = join(REPO, 'assets/media/video/face_thumbsup_dim_640x480_30fps.mjpeg');
 const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
+
+/**
+ * The dist chunks an entry (a file name in dist/, e.g. 'hat.js') pulls in, itself included: its static and
+ * dynamic relative imports, transitively. Used by the benches' download figures.
+ */
+export function chunks(entry, seen = new Set()) {
+  if (seen.has(entry)) return seen;
+  seen.add(entry);
+  const text = readFileSync(join(REPO, 'dist', entry), 'utf8');
+  for (const m of text.matchAll(/(?:from\s*|import\s*\(\s*)['"]\.\/([^'"]+\.js)['"]/g)) chunks(m[1], seen);
+  return seen;
+}
 
 /** Starts scripts/serve.mjs on a free port; resolves { origin, close }. */
 export function startServer() {

@@ -16,7 +16,7 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
-import { REPO, openBenchPage } from './bench-browser.mjs';
+import { REPO, chunks, openBenchPage } from './bench-browser.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -27,14 +27,6 @@ const FRAMES = Number(opt('--frames', 3000));
 const WARMUP = 200;
 const jsonOut = opt('--json', null);
 
-/** The dist chunks a module pulls in (static and dynamic relative imports), transitively. */
-function chunks(entry, seen = new Set()) {
-  if (seen.has(entry)) return seen;
-  seen.add(entry);
-  const text = readFileSync(join(REPO, 'dist', entry), 'utf8');
-  for (const m of text.matchAll(/(?:from\s*|import\s*\(\s*)['"]\.\/([^'"]+\.js)['"]/g)) chunks(m[1], seen);
-  return seen;
-}
 const row = (name) => {
   const bytes = readFileSync(join(REPO, 'dist', name));
   return { name: `dist/${name}`, bytes: bytes.length, gzip: gzipSync(bytes, { level: 9 }).length };

@@ -23,6 +23,7 @@ import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chunks } from './bench-browser.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -197,14 +198,6 @@ const update = time(() => instance.update({ ...frame, time: frame.time++ }), RUN
 console.log(`  watch per frame (main thread, a 640 x 480 mask): readSkeleton ${f(pipeline.median).trim()} / ${f(pipeline.p95).trim()} ms; the item's update (placement, wrist median, advice, matrices) ${f(update.median).trim()} / ${f(update.p95).trim()} ms`);
 console.log(`       try-on point ${reading ? `${reading.placement.distance.toFixed(1)} mm up the arm, width ${reading.widthPx?.toFixed(1)} px` : 'NOT FOUND'}; the segmentation itself: bench-trackers (worker)`);
 
-/** The dist chunks a module pulls in (static and dynamic relative imports), transitively. */
-function chunks(entry, seen = new Set()) {
-  if (seen.has(entry)) return seen;
-  seen.add(entry);
-  const text = readFileSync(join(root, 'dist', entry), 'utf8');
-  for (const m of text.matchAll(/(?:from\s*|import\s*\(\s*)['"]\.\/([^'"]+\.js)['"]/g)) chunks(m[1], seen);
-  return seen;
-}
 if (existsSync(join(root, 'dist/watch.js'))) {
   const shared = chunks('plugin.js');
   const own = [...chunks('watch.js')].filter((c) => !shared.has(c));
