@@ -16,6 +16,12 @@ export interface TrackerNeeds {
   /** MediaPipe's body pose landmarks (wrist, elbow, shoulders...), in `FrameState.body`. */
   pose?: boolean;
   /**
+   * A grey image of each tracked hand (`HandState.image`: the hand's box plus 40 %, full resolution up to
+   * 640 px across, coarser beyond), for items that read the hand's pixels (a ring's finger breadth). Costs
+   * a read-back of the frame and a grey conversion of the crop in the worker (about 1 ms); only with `hands`.
+   */
+  handImages?: boolean;
+  /**
    * Of `segmentation` and `pose`, those the item can do without: when that model fails to load, the
    * mount goes on without it (its frame field stays null) and the viewer warns `tracker-unavailable`,
    * instead of rejecting the mount with `asset-load-failed`.
@@ -88,7 +94,7 @@ export interface HandState {
    */
   joints: readonly Vec3[] | null;
   scale: Readonly<HandScaleInfo>;
-  /** Grey crop of the frame around the hand; only while calibration asks for it (`TryOnSession.setHandCrops`). */
+  /** Grey crop of the frame around the hand: while calibration asks for it (`TryOnSession.setHandCrops`), or when an item's needs ask for `handImages`. */
   image?: GrayImage;
 }
 

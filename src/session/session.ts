@@ -347,7 +347,7 @@ export class Session {
     if (this.source && anyNeeds(needs)) {
       const source = this.source;
       this.trackers.send(() => source.grab(), {
-        face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops,
+        face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops, handImages: needs.handImages && needs.hands > 0,
       }, () => this.clock.now());
     }
     if (this.items.step(elapsedSeconds) > 0) this.scene.root.updateMatrixWorld(true);

@@ -20,7 +20,7 @@ export type TrackerHostOptions = Omit<TrackerClientOptions, 'faceModelUrl' | 'ha
 
 export type ResolvedNeeds = Required<TrackerNeeds>;
 
-export const NO_NEEDS: ResolvedNeeds = Object.freeze({ face: false, hands: 0, segmentation: false, pose: false, optional: [] });
+export const NO_NEEDS: ResolvedNeeds = Object.freeze({ face: false, hands: 0, segmentation: false, pose: false, handImages: false, optional: [] });
 
 /** The union of needs; a tracker stays optional only if every need that asks for it says it is. */
 export function unionNeeds(...all: readonly TrackerNeeds[]): ResolvedNeeds {
@@ -32,6 +32,7 @@ export function unionNeeds(...all: readonly TrackerNeeds[]): ResolvedNeeds {
     out.hands = Math.max(out.hands, Math.min(2, Math.max(0, Math.floor(n.hands ?? 0))));
     out.segmentation ||= !!n.segmentation;
     out.pose ||= !!n.pose;
+    out.handImages ||= !!n.handImages;
     for (const k of ['segmentation', 'pose'] as const) {
       if (n[k]) (n.optional?.includes(k) ? optional : required).add(k);
     }
@@ -45,7 +46,7 @@ export const anyNeeds = (n: ResolvedNeeds): boolean => n.face || n.hands > 0 || 
 /** What the session asks of the tracker, so tests can drive a session with a fake one. */
 export interface Tracker {
   configure(tasks: TrackerTasks): Promise<void>;
-  track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean }): Promise<TrackerResult>;
+  track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean }): Promise<TrackerResult>;
   dispose(): void;
 }
 
@@ -126,7 +127,7 @@ export class TrackerHost {
    * Sends a frame when none is in flight: `grab` is called only then (a still image's source hands out its
    * bitmap again). Returns whether a frame was sent.
    */
-  send(grab: () => Promise<ImageBitmap> | null, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean }, now: () => number): boolean {
+  send(grab: () => Promise<ImageBitmap> | null, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean }, now: () => number): boolean {
     const tracker = this.tracker;
     if (!tracker || this.inFlight) return false;
     const grabbed = grab();

@@ -1,15 +1,22 @@
 /**
  * The grey hand crop the tracking worker sends while calibrating (calibration's landmark refinement needs
- * the image around the hand, not the whole frame). Pure: runs in the worker and in tests.
+ * the image around the hand, not the whole frame) or when an item reads the hand's pixels (a ring's finger
+ * breadth). Pure: runs in the worker and in tests.
  */
 import type { HandCrop } from './protocol.js';
 
+/** Largest side of calibration's hand crops, px. */
+export const HAND_CROP_SIDE = 320;
+/** Largest side of the hand images items ask for (`TrackerNeeds.handImages`), px. */
+export const HAND_IMAGE_SIDE = 640;
+
 /**
  * Grey crop around a hand's landmarks (their box plus 40 %), box-filtered down by a power of two until it is
- * at most ~320 px across: what calibration needs to follow the landmarks on the image, at a bounded size.
+ * at most `maxSide` px across (320: what calibration needs to follow the landmarks, at a bounded size; items
+ * that measure edges ask for 640, which keeps a hand at arm's length in a 1280 px frame at full resolution).
  * `image`: RGBA pixels; `landmarks`: 21 x 3 numbers (x, y in pixels, z unused).
  */
-export function grayHandCrop(image: { width: number; height: number; data: ArrayLike<number> }, landmarks: ArrayLike<number>): HandCrop {
+export function grayHandCrop(image: { width: number; height: number; data: ArrayLike<number> }, landmarks: ArrayLike<number>, maxSide = HAND_CROP_SIDE): HandCrop {
   let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
   for (let i = 0; i < 21; i++) {
     minX = Math.min(minX, landmarks[i * 3]!); maxX = Math.max(maxX, landmarks[i * 3]!);
@@ -17,7 +24,7 @@ export function grayHandCrop(image: { width: number; height: number; data: Array
   }
   const mx = 0.4 * (maxX - minX), my = 0.4 * (maxY - minY);
   let scale = 1;
-  while (Math.max(maxX - minX + 2 * mx, maxY - minY + 2 * my) / scale > 320 && scale < 8) scale *= 2;
+  while (Math.max(maxX - minX + 2 * mx, maxY - minY + 2 * my) / scale > maxSide && scale < 8) scale *= 2;
   // Origin on a multiple of the scale, so the crop sits on the downsampled frame's pixel grid.
   const fx0 = Math.max(0, Math.floor((minX - mx) / scale) * scale);
   const fy0 = Math.max(0, Math.floor((minY - my) / scale) * scale);

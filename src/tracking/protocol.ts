@@ -47,8 +47,10 @@ export interface TrackerFrame {
   hands: boolean;
   segmentation?: boolean;
   pose?: boolean;
-  /** Return a grey crop of each hand (calibration's landmark refinement). */
+  /** Return a grey crop of each hand, at most 320 px, and track left hands mirrored (calibration's landmark refinement). */
   handCrops?: boolean;
+  /** Return a grey crop of each hand at most 640 px, unmirrored tracking (items that read the hand's pixels). */
+  handImages?: boolean;
   /** Fit each face's horizontal iris edges on the image (the iris scale's ruler); on unless false. */
   irisEdges?: boolean;
 }
@@ -67,7 +69,7 @@ export interface TrackedHand {
   worldLandmarks: Float32Array;
   handedness: 'Left' | 'Right';
   score: number;
-  /** Grey crop around the hand (box + 40 %), downsampled to at most ~320 px: only when asked (`handCrops`). */
+  /** Grey crop around the hand (box + 40 %), downsampled to at most ~320 px (`handCrops`) or ~640 px (`handImages`): only when asked. */
   crop?: HandCrop;
 }
 

@@ -16,8 +16,10 @@ export interface TrackRequest {
   hands: boolean;
   segmentation?: boolean;
   pose?: boolean;
-  /** A grey crop of each hand (calibration's landmark refinement). */
+  /** A grey crop of each hand, with left hands tracked mirrored (calibration's landmark refinement). */
   handCrops?: boolean;
+  /** A finer grey crop of each hand, tracked as it is (items that read the hand's pixels). */
+  handImages?: boolean;
 }
 
 function sameTasks(a: TaskConfig, b: TaskConfig): boolean {
@@ -218,7 +220,7 @@ export class TrackerClient {
       worker.postMessage({
         type: 'frame', id, timestamp, bitmap,
         face: what.face, hands: what.hands, segmentation: what.segmentation ?? false, pose: what.pose ?? false,
-        handCrops: what.handCrops ?? false,
+        handCrops: what.handCrops ?? false, handImages: what.handImages ?? false,
       }, [bitmap]);
     });
   }

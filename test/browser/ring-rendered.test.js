@@ -29,7 +29,7 @@ const cross = (a, b) => ({ x: a.y * b.z - a.z * b.y, y: a.z * b.x - a.x * b.z, z
 describe('ring on the rendered rigged hand (known pose, K and scale)', function () {
   this.timeout(600000);
   // The issue asks for 3 mm, 10 degrees, 0.5 mm and one US size; measured (docs/items/ring.md) the SDK is
-  // far from that on this hand (position 8-48 mm, breadth -2.2 to +7 mm), so this test asserts only what
+  // far from that on this hand (position 8-48 mm, breadth -4.6 to +4.9 mm), so this test asserts only what
   // holds (the side facing the camera, the band on the finger in the image within one finger breadth, the
   // axis within 20 degrees) and logs the rest, to be tightened when the causes are fixed.
   it('measures position, axis, breadth and size against the truth (the issue\'s bounds are not met: logged)', async () => {
@@ -103,7 +103,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       const trueUs = (trueBreadth - 11.63) / 0.8128;
       const advice = m ? ringAdvice(m, product.sizes[3], product.sizes, 'us', 1) : null;
       rows.push({ pose: pose.name, factor: +factor.toFixed(3), posErrMm: +posErr.toFixed(2), imgErrPx: +imgErr.toFixed(1), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
-        trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1) });
+        trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
     }
     console.log(JSON.stringify(rows, null, 1));
     r.dispose();

@@ -132,15 +132,17 @@ describe('ring on real photos', function () {
         const err = Math.hypot(c.x - label.centre[0], c.y - label.centre[1]);
         const axis = { x: tip.x - c.x, y: tip.y - c.y };
         const axisErr = (Math.acos((axis.x * label.towardsTip[0] + axis.y * label.towardsTip[1]) / Math.hypot(axis.x, axis.y) / Math.hypot(...label.towardsTip)) * 180) / Math.PI;
-        // The breadth: from the mask the viewer has (when it outlines the finger) and, for comparison, from
-        // the photo's own grey image, which a plugin does not get (docs/items/ring.md), against the label.
-        const fromMask = measureFinger(state, hand, p, 'ring', 13, 14, 0.5);
+        // The breadth: from the hand image the viewer's frame carries (the ring asks for \`handImages\`: the
+        // worker's grey crop, up to 640 px) and, for comparison, from the photo's own full grey image,
+        // against the label.
+        assert(hand.image && hand.image.width > 0, `${photo}: the frame carries the hand's image`);
+        const fromViewer = measureFinger(state, hand, p, 'ring', 13, 14, 0.5);
         const fromPhoto = measureFinger({ ...state, segmentation: null }, { ...hand, image: grey }, p, 'ring', 13, 14, 0.5);
         const rawPhoto = measureBreadth(grey, hand.landmarks[13], hand.landmarks[14], { expectedHalfPx: label.breadthPx / 2, from: 0.45, to: 0.7 });
         results.push({
           photo, which: label.which ?? '', hand: hand.handedness, facing: p.facing, faceOn: +p.faceOn.toFixed(2), errPx: +err.toFixed(1), errBreadths: +(err / label.breadthPx).toFixed(2), axisDeg: +axisErr.toFixed(1),
-          mask: state.segmentation ? `${state.segmentation.width}x${state.segmentation.height}` : null,
-          maskBreadthPx: fromMask ? +fromMask.px.breadthPx.toFixed(1) : null, maskBreadthMm: fromMask ? +fromMask.breadth.toFixed(2) : null,
+          handImage: `${hand.image.width}x${hand.image.height} at 1/${hand.image.scale}`, source: fromViewer?.image ?? null,
+          viewerBreadthPx: fromViewer ? +fromViewer.px.breadthPx.toFixed(1) : null, viewerBreadthMm: fromViewer ? +fromViewer.breadth.toFixed(2) : null,
           photoBreadthPx: fromPhoto ? +fromPhoto.px.breadthPx.toFixed(1) : rawPhoto ? +rawPhoto.breadthPx.toFixed(1) : null, photoBreadthMm: fromPhoto ? +fromPhoto.breadth.toFixed(2) : null,
           photoSections: fromPhoto?.px.sections ?? rawPhoto?.sections ?? 0, labelBreadthPx: label.breadthPx, depthMm: +p.centre.z.toFixed(0),
         });
@@ -148,7 +150,10 @@ describe('ring on real photos', function () {
         const along = ((c.x - label.centre[0]) * label.towardsTip[0] + (c.y - label.centre[1]) * label.towardsTip[1]) / t;
         results.push({ photo, which: label.which ?? '', alongFingerPx: +along.toFixed(1), acrossPx: +Math.sqrt(Math.max(0, err * err - along * along)).toFixed(1) });
         checks.push([err <= label.tolerancePx, `${photo} ${label.which ?? ''}: ring ${err.toFixed(1)} px from the label (tolerance ${label.tolerancePx})`]);
-        // The photo's own grey edges (what a hand crop would give) against the labelled breadth.
+        // The breadth the viewer's item reads (its hand image) against the labelled breadth, and the photo's
+        // own full-resolution grey edges beside it.
+        const vb = fromViewer?.px.breadthPx;
+        checks.push([fromViewer?.image === 'hand-image' && Math.abs(vb / label.breadthPx - 1) <= 0.2, `${photo} ${label.which ?? ''}: breadth from the frame's hand image ${vb?.toFixed(1)} px (${fromViewer?.image}), label ${label.breadthPx} px`]);
         const pb = fromPhoto?.px.breadthPx ?? rawPhoto?.breadthPx;
         checks.push([Number.isFinite(pb) && Math.abs(pb / label.breadthPx - 1) <= 0.2, `${photo} ${label.which ?? ''}: breadth from the photo ${pb?.toFixed(1)} px, label ${label.breadthPx} px`]);
         checks.push([axisErr <= 20, `${photo}: ring axis ${axisErr.toFixed(1)} deg from the finger`]);
@@ -232,20 +237,11 @@ describe('ring on real photos', function () {
     await settle(viewer, { ready: handReady, timeoutMs: 120000 });
     const fit = viewer.fitReport;
     const state = viewer.frameState;
-    // What the mask holds on the hand: its confidence at the hand's landmarks and its mean elsewhere.
-    const seg = state.segmentation;
-    const at = (q) => seg.data[Math.min(seg.height - 1, Math.round((q.y * seg.height) / state.imageSize.height)) * seg.width + Math.min(seg.width - 1, Math.round((q.x * seg.width) / state.imageSize.width))];
-    const onHand = state.hands[0] ? state.hands[0].landmarks.map(at) : [];
-    let sum = 0;
-    for (const v of seg.data) sum += v;
-    results.push({ fit, mask: `${seg.width}x${seg.height}`, maskOnHandLandmarks: onHand, maskMean: +(sum / seg.data.length).toFixed(1) });
-    if (!fit) {
-      // The person mask did not give two clear finger edges (docs/items/ring.md, Measurement): no report,
-      // rather than a guess. The hand must still be tracked and the mask present.
-      assert(state.hands.length > 0 && state.segmentation, 'hand and mask present');
-      console.log('ring fit: no report on this photo (the mask gives no finger edges)');
-      return;
-    }
+    results.push({ fit });
+    // Read from the hand's own image: the ring no longer asks for the person mask.
+    assert(state.hands.length > 0 && state.hands[0].image, 'the hand and its image are in the frame');
+    assert(!state.segmentation, 'no person mask is computed for the ring');
+    assert(fit, 'a fit report from the hand image');
     const f = fit.measures ? fit : fit['ring-test'] ?? Object.values(fit)[0];
     assert(f.measures.fingerBreadth > 12 && f.measures.fingerBreadth < 26, `finger breadth ${f.measures.fingerBreadth}`);
     assert(/average hand size/.test(f.advice), `the advice names the prior: ${f.advice}`);

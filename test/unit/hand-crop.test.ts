@@ -31,6 +31,14 @@ describe('grayHandCrop', () => {
     expect(c.data[10 * c.width + 20]).toBe(Math.round(luma(f, 180, 112)));
   });
 
+  it('keeps the same large hand at full resolution up to 640 px when an item asks for hand images', () => {
+    const f = frame(1280, 720);
+    const c = grayHandCrop(f, hand(500, 200, 300, 300), 640);
+    expect(c.scale).toBe(1);
+    expect([c.width, c.height]).toEqual([540, 540]);
+    expect(c.data[5 * c.width + 9]).toBe(Math.round(luma(f, c.x0 + 9, c.y0 + 5)));
+  });
+
   it('halves a large hand until it is at most ~320 px, on the downsampled grid', () => {
     const f = frame(1280, 720);
     const c = grayHandCrop(f, hand(500, 200, 300, 300));

@@ -75,6 +75,17 @@ describe('measureBreadth', () => {
     expect(m.breadthPx - ring.breadth).toBeLessThan(0);
     expect(m.breadthPx - ring.breadth).toBeGreaterThan(-0.4);
   });
+  it('a soft-edged finger beside sharp-edged neighbours 4 px away: its own edges, not the far side of the gaps', () => {
+    // The shaded side of a finger (blur 3 px) is a weaker edge than where a lit neighbour begins across the
+    // dark gap (blur 0.6 px); that neighbour's edge leads back to the finger's grey level and is not taken.
+    const opts = { width: 160, height: 120, x0: 130, y0: 140, fg: 170, bg: 60, noise: 2 };
+    const soft = drawFingers([ring], { ...opts, blur: 3, seed: 6 });
+    const sharp = drawFingers(near(4).slice(1), { ...opts, blur: 0.6, seed: 7 });
+    const img = { ...soft, data: soft.data.map((v, i) => Math.max(v, sharp.data[i]!)) };
+    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17 })!;
+    expect(m).not.toBeNull();
+    expect(Math.abs(m.breadthPx - ring.breadth)).toBeLessThan(1.5);
+  });
   it('a coarse mask (4 frame px per cell, 0-255 confidence): within a third of a cell', () => {
     const img = drawFingers([ring], { width: 420, height: 320, scale: 4, fg: 255, bg: 0, blur: 2, noise: 0, seed: 3 });
     const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17, minGradient: 12 })!;
@@ -154,5 +165,14 @@ describe('ringAdvice', () => {
     expect(ringAdvice(prior, s7, product.sizes, 'us', 1).advice).toMatch(/average hand size/);
     expect(ringAdvice(card, s6, product.sizes, 'us', 1).systemSize).toBe('6');
     expect(ringAdvice(card, s6, product.sizes, 'eu', 1).systemSize).toBe('52');
+  });
+  it('does not suggest the selected size again when nothing stocked is nearer', () => {
+    const tiny = { breadth: 13, uncertainty: 0.2, scaleSource: 'card' as const };
+    const a = ringAdvice(tiny, s5, product.sizes, 'us', 1);
+    expect(a.fit).toBe('large');
+    expect(a.advice).toContain('US 5 looks too large, and it is this ring\'s smallest size');
+    expect(a.advice).not.toContain('try US 5');
+    expect(ringAdvice({ ...tiny, breadth: 20 }, s8, product.sizes, 'us', 1).advice).toContain('looks too small, and it is this ring\'s largest size');
+    expect(ringAdvice(tiny, s7, product.sizes, 'us', 1).advice).toContain('US 7 looks too large; try US 5');
   });
 });

@@ -72,7 +72,7 @@ describe('validateRing', () => {
     expect(warnings.map((w) => [w.path, w.suggestion])).toEqual([['band.thicknes', 'thickness']]);
   });
   it('needs one hand (two when the spec names one) and the mask to measure', () => {
-    expect(ring.needs(validateRing(spec()))).toEqual({ hands: 1, segmentation: true });
+    expect(ring.needs(validateRing(spec()))).toEqual({ hands: 1, handImages: true });
     expect(ring.needs(validateRing(spec({ hand: 'left', measure: 'off' })))).toEqual({ hands: 2 });
   });
   it('is a built-in type', async () => {

@@ -61,6 +61,8 @@ class FakeTracker implements Tracker {
   configured: TrackerTasks[] = [];
   tracked = 0;
   hands = 0;
+  /** What each frame asked of the tracker. */
+  asked: { handImages?: boolean; handCrops?: boolean }[] = [];
   /** A model URL whose load fails (asset-load-failed naming it), as a missing file would. */
   failing: string | null = null;
   private frame = 0;
@@ -70,8 +72,9 @@ class FakeTracker implements Tracker {
     if (this.failing && urls.includes(this.failing)) throw new TryOnError('asset-load-failed', `HTTP 404 for ${this.failing}`, { url: this.failing });
     this.configured.push(tasks);
   }
-  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean }): Promise<TrackerResult> {
+  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handImages?: boolean; handCrops?: boolean }): Promise<TrackerResult> {
     this.tracked++;
+    this.asked.push({ handImages: what.handImages, handCrops: what.handCrops });
     const f = sequence.frames[this.frame++ % sequence.frames.length]!;
     const faces = what.face
       ? [{ landmarks: Float32Array.from(f.landmarks.flatMap((p) => [p[0]!, p[1]!, p[2] ?? 0])) }]
@@ -283,6 +286,28 @@ describe('Session under a fake clock', () => {
     await session.ensureTrackers(['segmentation']);
     expect(tracker.configured.at(-1)!.segmentation).toBeNull();
     expect(unavailable.length).toBe(1);
+    session.dispose();
+  });
+
+  it('hand images are asked of the tracker only while a mounted item needs them, and only with hands', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    const { session, source } = makeSession(clock, tracker, ev);
+    session.setSource(source);
+    await session.mount({ type: 'probe-hand', id: 'plain', needs: { hands: 1 } }, (p) => p);
+    await run(clock, 4, 1000 / 60);
+    expect(tracker.asked.length).toBeGreaterThan(0);
+    expect(tracker.asked.every((a) => a.handImages === false && a.handCrops === false)).toBe(true);
+    await session.mount({ type: 'probe-hand', id: 'ring', needs: { hands: 1, handImages: true } }, (p) => p, { add: true });
+    const from = tracker.asked.length;
+    await run(clock, 4, 1000 / 60);
+    expect(tracker.asked.length).toBeGreaterThan(from);
+    expect(tracker.asked.slice(from).every((a) => a.handImages === true && a.handCrops === false)).toBe(true);
+    session.unmount('ring');
+    const after = tracker.asked.length;
+    await run(clock, 4, 1000 / 60);
+    expect(tracker.asked.slice(after).every((a) => a.handImages === false)).toBe(true);
     session.dispose();
   });
 

@@ -106,7 +106,11 @@ export function ringAdvice(m: Pick<FingerMeasure, 'breadth' | 'uncertainty' | 's
   const label = SYSTEM_INFO[system].label;
   const systemSize = nearestSizeLabel(system, d);
   const how = m.scaleSource === 'card' ? 'measured with the card' : m.scaleSource === 'profile' ? 'from your saved hand size' : 'estimated from an average hand size; hold a card by your fingers to measure it';
-  const verdict = fit === 'good' ? `${selected.label} should fit` : fit === 'small' ? `${selected.label} looks too small; try ${best.label}` : `${selected.label} looks too large; try ${best.label}`;
+  // A selected size already the nearest stocked one, yet off: the product has nothing closer to offer.
+  const edge = best.id === selected.id ? (fit === 'small' ? 'largest' : 'smallest') : null;
+  const verdict = fit === 'good' ? `${selected.label} should fit`
+    : edge ? `${selected.label} looks too ${fit}, and it is this ring's ${edge} size`
+    : `${selected.label} looks too ${fit}; try ${best.label}`;
   const advice = `Your ${fingerName} is about ${m.breadth.toFixed(1)} ± ${m.uncertainty.toFixed(1)} mm across (${how}): ${label} ${systemSize}. ${verdict}.`;
   return { fit, recommendedSize: best.id, fittingDiameter: d, fittingUncertainty: sigma, systemSize, advice };
 }

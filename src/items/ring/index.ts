@@ -152,7 +152,9 @@ const ring: ItemPlugin<RingProduct> = {
     return p;
   },
   // Both hands are tracked when the spec names one, so that the named hand is found with the other in view.
-  needs: (product) => ({ hands: product.hand === 'any' ? 1 : 2, ...(product.measure === 'auto' ? { segmentation: true } : {}) }),
+  // The finger is measured on the hand's own grey image (edges of skin against what lies beyond), not on
+  // the person mask, whose 256-512 px cells are coarser than a finger's edge (docs/items/ring.md).
+  needs: (product) => ({ hands: product.hand === 'any' ? 1 : 2, ...(product.measure === 'auto' ? { handImages: true } : {}) }),
   sizes(product): SizeOption[] {
     const label = SYSTEM_INFO[product.sizeSystem].label;
     return product.sizes.map((s) => ({ id: s.id, label: s.label, description: `${label} ${String(s.size)} · ${s.innerDiameter.toFixed(2)} mm inside` }));

@@ -5,8 +5,9 @@
  *
  * Each section is sampled every 0.25 px across the finger (bilinear; three parallel lines 0.75 px apart
  * averaged, then smoothed with a 1 px Gaussian), differentiated, and on each side of the phalanx's centre
- * line the edge is the first gradient peak outwards (from 0.35 to 1.7 expected half-breadths) that reaches
- * half the strongest there, so a neighbouring finger's edge further out is not taken; sub-pixel by a
+ * line the edge is the first gradient peak outwards (from 0.35 to 1.7 expected half-breadths) that leads
+ * away from the finger's own grey level and reaches half the strongest such peak, so a neighbouring
+ * finger's edge further out (which leads back towards the finger's level) is not taken; sub-pixel by a
  * parabola through the peak and its neighbours. Sections with a weak edge, or whose breadth is more
  * than 35 % off the median, are dropped. A mask is read the same way (its confidence falls from 255 to 0
  * across the edge), with its resolution limit: a 256 px mask of a 1280 px frame has 5-px cells.
@@ -119,18 +120,31 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
     }
     for (let k = 1; k < N - 1; k++) grad[k] = (prof[k + 1]! - prof[k - 1]!) / (2 * step);
     const inner = Math.round((0.35 * o.expectedHalfPx) / step);
-    // On each side: the first gradient peak outwards from the centre line that reaches half the strongest
-    // in the window (the finger's own edge, before a neighbouring finger's), sub-pixel by a parabola.
+    // The finger's own grey level: the profile's mean within a fifth of a half-breadth of the centre line.
+    const core = Math.max(1, Math.round((0.2 * o.expectedHalfPx) / step));
+    let c0 = 0;
+    for (let k = m - core; k <= m + core; k++) c0 += prof[k]!;
+    c0 /= 2 * core + 1;
+    const delta = Math.max(2, Math.round(1.5 / step));
+    // On each side: of the gradient peaks outwards from the centre line that lead away from the finger's
+    // grey level (the level beyond differs more from it than the level before: a dark gap's far side,
+    // where a neighbouring finger begins, leads back towards it and is not the finger's edge), the first
+    // that reaches half the strongest such peak; sub-pixel by a parabola.
     const edge = (dir: 1 | -1): number | null => {
+      const peaks: number[] = [];
       let best = 0;
-      for (let k = m + dir * inner; k > 0 && k < N - 1; k += dir) best = Math.max(best, Math.abs(grad[k]!));
-      if (best < minGrad) return null;
-      let bestK = -1;
       for (let k = m + dir * inner; k > 1 && k < N - 2; k += dir) {
         const g = Math.abs(grad[k]!);
-        if (g >= 0.5 * best && g >= Math.abs(grad[k - 1]!) && g >= Math.abs(grad[k + 1]!)) { bestK = k; break; }
+        if (g < Math.abs(grad[k - 1]!) || g < Math.abs(grad[k + 1]!)) continue;
+        const before = prof[Math.max(0, Math.min(N - 1, k - dir * delta))]!;
+        const beyond = prof[Math.max(0, Math.min(N - 1, k + dir * delta))]!;
+        if (!(Math.abs(beyond - c0) > Math.abs(before - c0))) continue;
+        peaks.push(k);
+        best = Math.max(best, g);
       }
-      if (bestK < 0) return null;
+      if (best < minGrad) return null;
+      const bestK = peaks.find((k) => Math.abs(grad[k]!) >= 0.5 * best);
+      if (bestK === undefined) return null;
       const a = Math.abs(grad[bestK - 1]!), b = Math.abs(grad[bestK]!), cc = Math.abs(grad[bestK + 1]!);
       const den = a - 2 * b + cc;
       const off = den < 0 ? (0.5 * (a - cc)) / den : 0;

@@ -3,11 +3,12 @@
  * landmarks in source pixels, world landmarks in metres, handedness. While calibrating (hand crops asked
  * for), a hand that was a left one last frame is tracked on the mirrored frame, where it is a right hand
  * (MediaPipe's landmarks of left hands carry a bias every view shares, ../hand-mirror.ts), and its
- * landmarks are mirrored back; each hand gets a grey crop of the frame around it.
+ * landmarks are mirrored back; each hand gets a grey crop of the frame around it. Items that read the
+ * hand's pixels (`handImages`) get a finer crop and no mirroring.
  */
 import { HandLandmarker } from '@mediapipe/tasks-vision';
 import { landmarkToPixel } from '../../math/camera.js';
-import { grayHandCrop } from '../hand-crop.js';
+import { HAND_CROP_SIDE, HAND_IMAGE_SIDE, grayHandCrop } from '../hand-crop.js';
 import { LEFT_HAND_LABEL, MIRROR_PATIENCE_FRAMES, mirrorHandLandmarks, shouldMirrorHand, unmirrorLabel } from '../hand-mirror.js';
 import type { TrackedHand } from '../protocol.js';
 import type { FramePixels } from './frame-pixels.js';
@@ -55,7 +56,7 @@ export class HandTask {
     this.hands = numHands;
   }
 
-  run(frame: FramePixels, timestamp: number, handCrops: boolean): TrackedHand[] {
+  run(frame: FramePixels, timestamp: number, handCrops: boolean, handImages = false): TrackedHand[] {
     const { width } = frame;
     const mirror = handCrops && shouldMirrorHand(this.lastLabel);
     const result = this.landmarker.detectForVideo(mirror ? frame.mirrored() : frame.source, timestamp);
@@ -79,7 +80,7 @@ export class HandTask {
       if (h === 0) this.lastLabel = label;
       const hand: TrackedHand = { landmarks: px, worldLandmarks: w, handedness: label, score: category?.score ?? 0 };
       // The crop comes from the frame itself (unmirrored).
-      if (handCrops) hand.crop = grayHandCrop(frame.imageData(), px);
+      if (handCrops || handImages) hand.crop = grayHandCrop(frame.imageData(), px, handImages ? HAND_IMAGE_SIDE : HAND_CROP_SIDE);
       out.push(hand);
     });
     return out;

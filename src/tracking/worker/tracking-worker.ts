@@ -142,7 +142,7 @@ function track(frame: TrackerFrame): void {
   let segmentation: TrackerResult['segmentation'] | null = null;
   const { face, hands: hand, segmentation: segmenter, pose } = tasks;
   if (frame.face && face) faces = timed('face', () => face.run(pixels, timestamp, frame.irisEdges !== false));
-  if (frame.hands && hand) hands = timed('hands', () => hand.run(pixels, timestamp, !!frame.handCrops));
+  if (frame.hands && hand) hands = timed('hands', () => hand.run(pixels, timestamp, !!frame.handCrops, !!frame.handImages));
   if (frame.segmentation && segmenter) segmentation = timed('segmentation', () => segmenter.run(pixels, timestamp));
   if (frame.pose && pose) poses = timed('pose', () => pose.run(pixels, timestamp));
   frame.bitmap.close();
