@@ -21,7 +21,7 @@
 //      facialTransformationMatrixes-style 4x4 (a fixed head matrix moved to the landmark centroid), and
 //      render the same glasses meshes with the same renderer settings (current build's meshes).
 //  (c) worker ms per frame per task set: scripts/bench-trackers.mjs (its own browser), run from here; then
-//      each item type's own per-frame cost: scripts/bench-hat.mjs, bench-earrings.mjs and bench-watch.mjs (BENCH_ITEMS=0 skips).
+//      each item type's own per-frame cost: scripts/bench-hat.mjs, bench-earrings.mjs, bench-watch.mjs and bench-ring.mjs (BENCH_ITEMS=0 skips).
 //  (d) gzip -9 sizes of dist/*.js before and after (hashed chunks grouped by the name before the hash), and
 //      the first-load closure of index + define + glasses with every chunk they import statically
 //      (followed recursively), against the 60 KB budget. three is external; MediaPipe lives in the tracking
@@ -475,7 +475,7 @@ if (process.env.BENCH_TRACKERS !== '0') {
 // ---------------------------------------------------------------------------------------------- items
 // Each item type's own per-frame cost (its update and, for earrings, the physics steps) and its entry's size.
 if (process.env.BENCH_ITEMS !== '0') {
-  for (const [name, script] of [['hats', 'bench-hat.mjs'], ['earrings (physics)', 'bench-earrings.mjs'], ['watch (Node: skeleton, placement)', 'bench-watch.mjs']]) {
+  for (const [name, script] of [['hats', 'bench-hat.mjs'], ['earrings (physics)', 'bench-earrings.mjs'], ['watch (Node: skeleton, placement)', 'bench-watch.mjs'], ['ring (Node: hand image, measurement, placement)', 'bench-ring.mjs']]) {
     console.log(`\nItem: ${name} (scripts/${script}):`);
     const t = spawnSync(process.execPath, [join(REPO, 'scripts', script)], { cwd: REPO, encoding: 'utf8', env: process.env, maxBuffer: 1 << 24 });
     console.log((t.stdout ?? '').trimEnd().split('\n').map((l) => `  ${l}`).join('\n'));

@@ -18,7 +18,8 @@ export interface TrackerNeeds {
   /**
    * A grey image of each tracked hand (`HandState.image`: the hand's box plus 40 %, full resolution up to
    * 640 px across, coarser beyond), for items that read the hand's pixels (a ring's finger breadth). Costs
-   * a read-back of the frame and a grey conversion of the crop in the worker (about 1 ms); only with `hands`.
+   * a read-back of the frame and a grey conversion of the crop in the worker (about 2 ms for a hand filling
+   * half a 1280 x 720 frame, `node scripts/bench-ring.mjs`); only with `hands`.
    */
   handImages?: boolean;
   /**
