@@ -1,12 +1,12 @@
 // Shared by test/browser/hat.test.js and hat-turns.test.js: the viewer on a photo or a still, renders with
 // and without occluders, drawn-pixel measures, projection of camera points (mm) to canvas pixels with the
 // frame's intrinsics, screenshots to /tmp/shots/hat-<case>.png.
-import { writeFile } from '@web/test-runner-commands';
 import { Plane, Vector3 } from 'three';
 import '/dist/define.js';
 import { waitForEvent } from './events.js';
 import { assert } from './assert.js';
 import { loadImage } from './images.js';
+import { canvasOf, drawn, makeViewer as makeStillViewer, renderPixels, screenshot as shot } from './viewer.js';
 
 export const FACES = '/assets/media/faces/';
 export const FRONTAL = `${FACES}face_frontal_obama_pd.jpg`;
@@ -34,16 +34,7 @@ export const CLOWN = {
 };
 
 export async function makeViewer(img) {
-  const viewer = document.createElement('tryon-viewer');
-  viewer.setAttribute('asset-base', '/assets/');
-  viewer.setAttribute('mirror', 'false');
-  viewer.setAttribute('hand-occlusion', 'off');
-  const h = 800;
-  viewer.style.width = `${Math.round((h * img.naturalWidth) / img.naturalHeight)}px`;
-  viewer.style.height = `${h}px`;
-  viewer.style.display = 'block';
-  document.body.append(viewer);
-  return viewer;
+  return makeStillViewer(img);
 }
 
 export async function tryOn(url, spec) {
@@ -69,48 +60,11 @@ export async function still(source, { crop = null, mirror = false, width = null 
   return URL.createObjectURL(await canvas.convertToBlob({ type: 'image/png' }));
 }
 
-export const canvasOf = (viewer) => viewer.shadowRoot.querySelector('canvas');
+export { canvasOf, drawn };
 
 /** Renders the stage (optionally without any occluder: the host's and the hat's own) and returns its pixels. */
 export function render(viewer, { occluders = true } = {}) {
-  const stage = viewer.stage;
-  const hidden = occluders ? [] : [stage.occluders];
-  const was = hidden.map((o) => o.visible);
-  hidden.forEach((o) => (o.visible = false));
-  stage.root.updateMatrixWorld(true);
-  stage.render();
-  hidden.forEach((o, i) => (o.visible = was[i]));
-  const canvas = canvasOf(viewer);
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-  ctx.drawImage(canvas, 0, 0);
-  return ctx.getImageData(0, 0, canvas.width, canvas.height);
-}
-
-/** Drawn pixels (alpha over 64): count, bounding box, and a column's lowest drawn row. */
-export function drawn(pixels) {
-  const { width, height, data } = pixels;
-  let count = 0;
-  const box = { minX: Infinity, maxX: -Infinity, minY: Infinity, maxY: -Infinity };
-  for (let y = 0; y < height; y++) {
-    for (let x = 0; x < width; x++) {
-      if (data[(y * width + x) * 4 + 3] <= 64) continue;
-      count++;
-      box.minX = Math.min(box.minX, x); box.maxX = Math.max(box.maxX, x);
-      box.minY = Math.min(box.minY, y); box.maxY = Math.max(box.maxY, y);
-    }
-  }
-  const lowestIn = (x) => {
-    for (let y = height - 1; y >= 0; y--) if (data[(y * width + Math.round(x)) * 4 + 3] > 64) return y;
-    return null;
-  };
-  const countIn = (r) => {
-    let n = 0;
-    for (let y = Math.max(0, Math.floor(r.minY)); y <= Math.min(height - 1, r.maxY); y++) {
-      for (let x = Math.max(0, Math.floor(r.minX)); x <= Math.min(width - 1, r.maxX); x++) if (data[(y * width + x) * 4 + 3] > 64) n++;
-    }
-    return n;
-  };
-  return { count, box, lowestIn, countIn };
+  return renderPixels(viewer, { hide: occluders ? [] : [viewer.stage.occluders] });
 }
 
 /** Canvas px per source px (the viewer is sized to the image's aspect). */
@@ -140,17 +94,9 @@ export function yawDeg(face) {
   return (Math.atan2(r[2], -r[8]) * 180) / Math.PI;
 }
 
-export async function screenshot(viewer, img, name, options) {
-  const canvas = canvasOf(viewer);
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
-  ctx.drawImage(img, 0, 0, canvas.width, canvas.height);
-  render(viewer, options);
-  ctx.drawImage(canvas, 0, 0);
-  const blob = await ctx.canvas.convertToBlob({ type: 'image/png' });
-  const bytes = new Uint8Array(await blob.arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/hat-${name}.png`, content: btoa(bin), encoding: 'base64' });
+/** The photo under the canvas to /tmp/shots/hat-<name>.png; returns the pixels of the render (as render() does). */
+export function screenshot(viewer, img, name, options) {
+  return shot(viewer, img, `hat-${name}.png`, () => render(viewer, options));
 }
 
 export async function retrack(viewer, fn) {
