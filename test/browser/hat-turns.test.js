@@ -7,7 +7,8 @@ import { headAnchor } from '/dist/plugin.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
 import { mjpegFrames } from './helpers/real-clips.js';
-import { BEANIE, CLIP, FRONTAL, GROUP, TURNED, drawn, landmark, project, pxScale, render, retrack, screenshot, still, tryOn, yawDeg } from './helpers/hat.js';
+import { BEANIE, CLIP, FRONTAL, GROUP, TURNED, drawn, landmark, project, pxScale, retrack, screenshot, still, tryOn, yawDeg } from './helpers/hat.js';
+import { fitTo } from './helpers/viewer.js';
 
 describe('hat plugin: the hat line follows the head (real MediaPipe, real WebGL)', function () {
   this.timeout(600000);
@@ -26,26 +27,26 @@ describe('hat plugin: the hat line follows the head (real MediaPipe, real WebGL)
       ...[0, 25, 50, 100, 150, 200].map((k) => [`clip-${k}`, k]),
     ];
     const rows = [];
+    // One viewer for every case (one tracking worker, one model load), sized to each image's aspect.
     let viewer = null, img = null;
     try {
       for (const [name, src] of cases) {
         const url = typeof src === 'number' ? await clipStill(src) : src;
-        const image = await loadImage(url);
-        if (!viewer || Math.abs(image.naturalWidth / image.naturalHeight - img.naturalWidth / img.naturalHeight) > 1e-3) {
-          viewer?.remove();
-          ({ viewer, img } = await tryOn(url, BEANIE));
-          img = image;
+        img = await loadImage(url);
+        if (!viewer) {
+          ({ viewer } = await tryOn(url, BEANIE));
         } else {
+          fitTo(viewer, img);
           const detail = await retrack(viewer, () => { viewer.src = url; });
           assert(detail.faceFound, `a face on ${name}`);
-          img = image;
+          // The layout follows a new size on the next animation frames.
+          await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
         }
         const face = viewer.frameState.face;
-        const d = drawn(render(viewer));
+        const d = drawn(await screenshot(viewer, img, `beanie-${name}`));
         const anchor = headAnchor(face, 'forehead');
         const a = project(viewer, img, anchor);
         const edge = d.lowestIn(a.x);
-        await screenshot(viewer, img, `beanie-${name}`);
         assert(edge !== null, `${name}: the beanie is drawn at the forehead anchor's column`);
         // Image px to mm at the anchor's depth (along the image's vertical).
         const mm = ((edge - a.y) / pxScale(viewer, img)) * (anchor.z / viewer.frameState.intrinsics.fy);
