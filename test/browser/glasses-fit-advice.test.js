@@ -104,8 +104,8 @@ async function draw(source, v) {
 
 /**
  * Shows `url` in the shared viewer as a still with intrinsics `k` (null: the prior), mounts the product
- * afresh (a new item instance: its fit window starts empty) after a faceless frame, waits until the still
- * has been tracked and
+ * afresh (a new item instance: its fit window starts empty) after faceless frames, waits until the still
+ * has been tracked (`tryon-photo-tracked`) and
  * returns the fit report and the last frame state. One viewer (one tracking worker) serves every image.
  */
 let blank = null;
@@ -120,29 +120,21 @@ async function measure(viewer, url, k, defaultSize = '137') {
     blank = URL.createObjectURL(await new Promise((r) => c.toBlob(r, 'image/png')));
   }
   if (viewer.src) {
+    // Every frame of the blank tracked (faceless).
+    const cleared = waitForEvent(viewer, 'tryon-photo-tracked', (e) => e.detail.src === blank, 30000);
     viewer.src = blank;
-    const t = performance.now();
-    await new Promise((r) => setTimeout(r, 400));
-    while (viewer.frameState?.face && performance.now() - t < 10000) await new Promise((r) => setTimeout(r, 100));
-    await new Promise((r) => setTimeout(r, 300));
+    await cleared;
   }
   viewer.intrinsics = k;
   viewer.src = url;
   await new Promise((r) => setTimeout(r, 300));
   await viewer.mount({ ...spec(), defaultSize });
-  const t0 = performance.now();
   let fits = 0;
   const count = () => fits++;
   viewer.addEventListener('tryon-fit', count);
-  let last = null, stable = 0;
   try {
-    while (performance.now() - t0 < 30000) {
-      await new Promise((r) => setTimeout(r, 250));
-      const s = viewer.frameState;
-      if (s && s.face && s.time !== last) { last = s.time; stable = 0; } else if (s && fits > 0) stable++;
-      else if (!s?.face && performance.now() - t0 > 12000) break;
-      if (stable >= 6) break;
-    }
+    // The mount tracks the still again: once all its frames are tracked, the frame state and the fit report are final.
+    await waitForEvent(viewer, 'tryon-photo-tracked', (e) => e.detail.src === url, 60000);
   } finally {
     viewer.removeEventListener('tryon-fit', count);
   }

@@ -137,20 +137,6 @@ async function render(img, truth, c, K) {
   return URL.createObjectURL(blob);
 }
 
-/** Waits until the still's frames have been tracked (frameState stops changing); false when no face was tracked. */
-async function settle(viewer) {
-  const t0 = performance.now();
-  let last = null, stable = 0, seen = 0;
-  while (performance.now() - t0 < 60000) {
-    await new Promise((r) => setTimeout(r, 200));
-    const s = viewer.frameState;
-    if (s && s.time !== last) { last = s.time; stable = 0; if (s.face) seen++; } else stable++;
-    if (stable >= 6 && s && s.face && seen >= 3) return true;
-    if (stable >= 15) return false;
-  }
-  return false;
-}
-
 function glassesGroup(viewer) {
   const group = viewer.stage.root.children.find((c) => c.name.startsWith('tryon-glasses'));
   assert(group && group.visible, 'glasses are shown');
@@ -220,16 +206,17 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
         for (const c of CASES) {
           const K = intrinsicsFor(c);
           const url = await render(img, truth, c, K);
-          const ready = waitForEvent(viewer, 'tryon-ready');
           viewer.intrinsics = K;
           viewer.src = url;
           if (!mounted) { await viewer.mount(spec()); mounted = true; }
-          await ready;
+          // Every still frame of this render tracked (after the mount, which tracks the still again): the frame
+          // state and the fit report are final.
+          const { detail } = await waitForEvent(viewer, 'tryon-photo-tracked', (e) => e.detail.src === url, 120000);
           const predicted = predict(c, K);
-          if (!(await settle(viewer))) {
+          if (!detail.faceFound) {
             // No face tracked on this render: listed in the table, left out of the statistics.
             const s = viewer.frameState;
-            console.log(`${photo.file} ${JSON.stringify(c)}: no settled face (face ${!!s?.face}, tracking ${viewer.tracking ?? '?'})`);
+            console.log(`${photo.file} ${JSON.stringify(c)}: no face tracked (face ${!!s?.face}, tracking ${viewer.tracking ?? '?'})`);
             rows.push({ photo: photo.file, c, irisPx: (K.fx * HVID_MM) / c.d, predicted, camera: NaN, pixels: NaN, errCamera: Infinity, errPixels: Infinity, pdTrue: truth.pd, pd: NaN });
             URL.revokeObjectURL(url);
             continue;
