@@ -25,8 +25,9 @@ import { headAnchor } from '/dist/plugin.js';
 import { piercingCamera } from '/src/items/earrings/anchor.ts';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
-import { BEANIE, canvasOf, drawn, makeViewer, project, retrack, yawDeg } from './helpers/hat.js';
-import { buildHead, makeK, renderTurned, saveCanvas, saveShot } from './helpers/turned-head.js';
+import { BEANIE, project, retrack, yawDeg } from './helpers/hat.js';
+import { buildHead, makeK, renderTurned } from './helpers/turned-head.js';
+import { canvasOf, drawn, drawnOnlyIn, makeViewer, renderPixels, saveShot } from './helpers/viewer.js';
 
 const LABELS = await (await fetch('/test/fixtures/earlobe-labels.json')).json();
 const PHOTO = 'face_frontal_obama_pd.jpg';
@@ -50,46 +51,35 @@ const STUD = {
 };
 const PRODUCTS = [GLASSES, BEANIE, STUD];
 
-/** Renders with only `keep`'s objects among the products (and the occluders on or off); restores. */
+/** Renders with only `keep`'s objects among the products (and the occluders on or off). */
 function renderOnly(viewer, keep, { occluders = true, hidden = [] } = {}) {
   const stage = viewer.stage;
-  const set = [];
-  const hide = (o) => { if (o && o.visible) { set.push(o); o.visible = false; } };
+  const hide = [];
   stage.scene.traverse((o) => {
     const m = /^tryon-(?:glasses|hat|earrings|hat-head|occluders)-(.+)$/.exec(o.name);
-    if (m && m[1] !== keep) hide(o);
+    if (m && m[1] !== keep) hide.push(o);
   });
-  if (!occluders) hide(stage.occluders);
-  for (const n of hidden) hide(stage.root.getObjectByName(n) ?? stage.scene.getObjectByName(n));
-  stage.scene.updateMatrixWorld(true);
-  stage.render();
-  for (const o of set) o.visible = true;
-  const canvas = canvasOf(viewer);
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-  ctx.drawImage(canvas, 0, 0);
-  return ctx.getImageData(0, 0, canvas.width, canvas.height);
+  if (!occluders) hide.push(stage.occluders);
+  for (const n of hidden) hide.push(stage.root.getObjectByName(n) ?? stage.scene.getObjectByName(n));
+  return renderPixels(viewer, { hide });
 }
 
-/** Pixels drawn in `a` and not in `b` (alpha more than 64 higher): count and centroid. */
+/** Pixels drawn in `a` and not in `b`: count and centroid (pixel centres). */
 function onlyIn(a, b) {
-  let n = 0, x = 0, y = 0;
-  for (let i = 3; i < a.data.length; i += 4) {
-    if (a.data[i] - b.data[i] <= 64) continue;
-    n++; x += ((i - 3) / 4) % a.width + 0.5; y += Math.floor((i - 3) / 4 / a.width) + 0.5;
-  }
-  return { count: n, centroid: n ? { x: x / n, y: y / n } : null };
+  const pts = drawnOnlyIn(a, b);
+  const n = pts.length;
+  return { count: n, centroid: n ? { x: pts.reduce((s, p) => s + p.x, 0) / n + 0.5, y: pts.reduce((s, p) => s + p.y, 0) / n + 0.5 } : null };
 }
 
-
+/** The render with the products over it and circles at `marks`, to /tmp/shots/turned-<name>.png. */
 async function screenshot(viewer, img, name, marks = []) {
   const canvas = canvasOf(viewer);
   const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
   ctx.drawImage(img, 0, 0, canvas.width, canvas.height);
-  viewer.stage.scene.updateMatrixWorld(true);
-  viewer.stage.render();
+  renderPixels(viewer);
   ctx.drawImage(canvas, 0, 0);
   for (const { p, color } of marks) { ctx.strokeStyle = color; ctx.lineWidth = 2; ctx.beginPath(); ctx.arc(p.x, p.y, 6, 0, 2 * Math.PI); ctx.stroke(); }
-  await saveCanvas(ctx.canvas, name);
+  await saveShot(ctx.canvas, `turned-${name}.png`);
 }
 
 const f1 = (v) => (Number.isFinite(v) ? v.toFixed(1) : String(v));
@@ -117,7 +107,7 @@ describe('turned head to 45 degrees: glasses, hat, earrings on photo-textured re
         const r = await renderTurned(head, { yaw, K, distance: DISTANCE });
         const tr1 = performance.now();
         const img = await loadImage(r.url);
-        if (LOGGED.includes(yaw)) await saveShot(img, `${yaw}`);
+        if (LOGGED.includes(yaw)) await saveShot(r.blob, `turned-${yaw}.png`);
         if (!viewer) {
           viewer = await makeViewer(img);
           viewer.intrinsics = K;

@@ -26,7 +26,6 @@
 // coordinate) taken to the surface point carrying it, turned and projected with K, with its visibility (a
 // ray from the camera to it, against the head's own meshes).
 import * as THREE from 'three';
-import { writeFile } from '@web/test-runner-commands';
 import { createFaceLandmarker, loadVision, MODELS } from './mediapipe.js';
 import { loadImage } from './images.js';
 
@@ -367,20 +366,4 @@ export async function renderTurned(head, { yaw, K, distance = 500, offsetY = -15
   // camera(OpenCV) = F * R3 * head, F = diag(1, -1, -1)
   const R = [m[0], m[4], m[8], -m[1], -m[5], -m[9], -m[2], -m[6], -m[10]];
   return { url, blob, K, yaw, distance, project, toCamera, visible, visibility, nearSide, R, t: toCamera(new THREE.Vector3()) };
-}
-
-/** Writes a canvas/OffscreenCanvas/ImageBitmap-able source to /tmp/shots/turned-<name>.png. */
-export async function saveShot(source, name) {
-  const w = source.naturalWidth ?? source.width, h = source.naturalHeight ?? source.height;
-  const c = new OffscreenCanvas(w, h);
-  c.getContext('2d').drawImage(source, 0, 0);
-  return saveCanvas(c, name);
-}
-
-export async function saveCanvas(canvas, name) {
-  const blob = await canvas.convertToBlob({ type: 'image/png' });
-  const bytes = new Uint8Array(await blob.arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/turned-${name}.png`, content: btoa(bin), encoding: 'base64' });
 }
