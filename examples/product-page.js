@@ -238,10 +238,17 @@ function init(p) {
   $('product').hidden = false;
   document.title = `Try on ${p.name} · TrueSize Optics`;
   $('crumb').textContent = p.name;
+  // The breadcrumb's category, as the shop's index names it.
+  const [anchor, category] = { headband: ['headbands', 'Headbands'], hat: ['hats', 'Hats'], earrings: ['earrings', 'Earrings'], ring: ['rings', 'Rings'], watch: ['watches', 'Watches'], mask: ['masks', 'Face masks'] }[p.type] ?? ['glasses', 'Glasses'];
+  Object.assign($('crumb-category'), { href: `./index.html#${anchor}`, textContent: category });
   $('product-name').textContent = p.name;
   $('product-colour').textContent = p.type === 'ring' ? `ring · ${p.colourName}` : p.type === 'watch' ? `watch · ${p.colourName}` : p.type === 'headband' ? `headband · ${p.colourName}` : p.type === 'mask' ? `face mask · ${p.colourName}` : p.type === 'earrings' ? `${p.earring?.style ?? 'drop'} earrings · ${p.colourName}` : p.type === 'hat' ? `${p.model ? '3D' : p.hat?.shape ?? 'fedora'} hat · ${p.colourName}` : `${p.frame?.shape ?? 'rectangle'} frame · ${p.colourName}`;
   const kind = KINDS[p.type] ?? KINDS.glasses;
   kind.setup(p);
+  if (onHand) {
+    $('card-how').textContent = 'Hold a bank-card-sized card (ID-1, 85.6 x 54 mm) flat beside the fingers of your open hand, in the plane of your palm, '
+      + 'with your hand and all four corners in view. Then check the card\'s corners in the frozen picture. Any card of that size works; nothing is uploaded.';
+  }
   $('product-price').textContent = formatPrice(p.price);
   $('product-description').textContent = p.description;
   if (p.credit) {
@@ -431,6 +438,8 @@ function init(p) {
     const t = $('st-tracking');
     const words = p.type === 'watch'
       ? { idle: 'idle', searching: 'looking for your wrist…', tracking: 'tracking your wrist', lost: 'wrist lost, hold it up to the camera' }
+      : p.type === 'ring'
+      ? { idle: 'idle', searching: 'looking for your hand…', tracking: 'tracking your hand', lost: 'hand lost, hold it up to the camera' }
       : { idle: 'idle', searching: 'looking for your face…', tracking: 'tracking your face', lost: 'face lost, look at the camera' };
     t.dataset.state = e.detail.state;
     t.textContent = words[e.detail.state] ?? e.detail.state;
@@ -661,7 +670,7 @@ function init(p) {
     card.disabled = !running || busy || !mounted;
     if (flow === 'card') cardWhy.textContent = '';
     else if (!running) cardWhy.textContent = 'Start the camera or pick a sample photo first.';
-    else if (viewer.getAttribute('tracking') !== 'tracking') cardWhy.textContent = 'Needs your face in view: look at the camera.';
+    else if (viewer.getAttribute('tracking') !== 'tracking') cardWhy.textContent = onHand ? 'Needs your open hand in view.' : 'Needs your face in view: look at the camera.';
     else cardWhy.textContent = '';
     cardWhy.hidden = cardWhy.textContent === '';
     updatePhotoTools(); // "Take a photo" waits for a calibration or card measurement too
@@ -763,8 +772,14 @@ function init(p) {
     updateMeasureButtons();
     focusPart('card-confirm');
     try {
-      const r = await viewer.measureCardScale();
-      $('card-result').textContent = `Measured: iris diameter ${mm(r.irisDiameterMm, 1)}, pupillary distance ${mm(r.pupillaryDistanceMm, 1)}. Sizes are now scaled from the card.`;
+      if (onHand) {
+        // Rings and watches are sized from the hand: the card beside the fingers measures the hand itself.
+        const r = await viewer.measureHandScale();
+        $('card-result').textContent = `Measured: your hand is ${Math.round(r.factor * 100)} % of an average adult hand (± ${(r.expectedError * 100).toFixed(1)} %). ${p.type === 'ring' ? 'Ring' : 'Wrist'} sizes are now scaled from the card, and kept on this device.`;
+      } else {
+        const r = await viewer.measureCardScale();
+        $('card-result').textContent = `Measured: iris diameter ${mm(r.irisDiameterMm, 1)}, pupillary distance ${mm(r.pupillaryDistanceMm, 1)}. Sizes are now scaled from the card.`;
+      }
       $('card-result').dataset.kind = 'ok';
     } catch (err) {
       if (err?.code === 'aborted') {

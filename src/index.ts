@@ -23,7 +23,7 @@ export type * from './storage/index.js';
 export { TryOnViewer } from './elements/viewer.js';
 export type { ViewerStatus } from './elements/viewer.js';
 export type { CalibrateOptions, CalibrationProgress, CalibrationResult } from './elements/calibration-flow.js';
-export type { CardScaleOptions, CardScaleResult } from './elements/card-flow.js';
+export type { CardScaleOptions, CardScaleResult, HandScaleResult } from './elements/card-flow.js';
 export { TryOnSizePicker } from './elements/size-picker.js';
 export { TryOnMeasurement } from './elements/measurement-input.js';
 export { TryOnCompare } from './elements/compare-view.js';

@@ -112,12 +112,15 @@ export interface TryOnEventMap {
 }
 
 /**
- * `tryon-measurements-change`: the shopper's tape measurements in force changed (set, cleared, or read back
- * from the device's storage when the viewer connected). mm; a measure not given is absent.
+ * `tryon-measurements-change`: the shopper's measurements in force changed (tape measurements set or
+ * cleared, the hand's size measured with a card or cleared, or read back from the device's storage when the
+ * viewer connected). mm; a measure not given is absent.
  */
 export interface TryOnMeasurementsChangeDetail {
   headCircumference?: number;
   wristCircumference?: number;
+  /** The shopper's hand size over an average adult hand, measured with a card (`measureHandScale()`), when there is one. */
+  handScale?: { factor: number; expectedError: number; source: 'card' };
   /** Whether they are kept on this device: false when storage failed (then they last for this page only). */
   stored: boolean;
 }

@@ -80,6 +80,32 @@ export async function measureCardOnFrame(
   return (await import('./card-measure.js')).measureCardOnFrame(image, face, K, options);
 }
 
+/** `measureHandScale()`'s result: the hand's size from a card held flat beside the fingers. */
+export interface HandScaleResult {
+  /** The hand's size over MediaPipe's average adult hand (`HandScaleInfo.factor`). */
+  factor: number;
+  /** Relative error of the factor, one sigma (the card's plane against the knuckles', the card's pose). */
+  expectedError: number;
+  /** Angle between the card's plane and the palm's, degrees. */
+  cardPalmAngleDeg: number;
+  /** The corners used (TL, TR, BR, BL), image pixels. */
+  corners: [Vec2, Vec2, Vec2, Vec2];
+  /** Detection confidence 0..1 (0 when the shopper placed the corners by hand). */
+  detectionConfidence: number;
+  /** Whether the shopper moved a corner. */
+  adjusted: boolean;
+  measuredAt: string;
+}
+
+/**
+ * Measures the hand's scale on the current frame (taken now, before the measurement's code loads): the
+ * card beside the fingers of the tracked hand, the corner editor unless `autoConfirm` and beyond doubt.
+ */
+export async function runHandCardFlow(host: CardFlowHost, options: CardScaleOptions = {}): Promise<HandScaleResult> {
+  const shot = host.snapshot();
+  return (await import('./card-measure.js')).runHandCardFlow(host, shot, options);
+}
+
 /**
  * Measures the face scale on the current frame (taken now, before the measurement's code loads),
  * opening the corner editor unless `autoConfirm` and the measurement is beyond doubt.

@@ -4,12 +4,13 @@
  * operable by pointer and keyboard, its texts from the message table (messages.ts). Loaded on first use.
  */
 import { TryOnError } from '../core/errors.js';
-import type { FaceState, FrameState } from '../core/frame-state.js';
+import type { FaceState, FrameState, HandState } from '../core/frame-state.js';
 import { imagePointToView, imageToView, viewPointToImage } from '../math/projection.js';
-import type { Intrinsics, Vec2 } from '../math/types.js';
+import type { Intrinsics, Vec2, Vec3 } from '../math/types.js';
 import type { FaceScale } from '../calibration/card-scale.js';
-import type { CardDetectResult } from '../calibration/card-detect.js';
-import type { CardFlowHost, CardFrameMeasurement, CardScaleOptions, CardScaleResult } from './card-flow.js';
+import type { CardDetectResult, Rect } from '../calibration/card-detect.js';
+import type { HandCardScale } from '../calibration/hand-card-scale.js';
+import type { CardFlowHost, CardFrameMeasurement, CardScaleOptions, CardScaleResult, HandScaleResult } from './card-flow.js';
 import { formatLength, formatMessage, RELABEL_EVENT, textsFor, type ElementTexts, type MessageKey } from './messages.js';
 
 const HANDLE = 22;
@@ -130,6 +131,133 @@ export async function runCardFlow(host: CardFlowHost, shot: { image: ImageData; 
 }
 
 const FACE_IRIS = (centre: number) => [centre, centre + 1, centre + 2, centre + 3, centre + 4];
+
+// ---- the hand's scale: the card held flat beside the fingers -------------------------------------------
+
+type TrackedHand = Pick<HandState, 'landmarks' | 'scale'> & { joints: NonNullable<HandState['joints']> };
+
+/** The tracked hand the card is measured against: the one with joints that is largest in the image. */
+function handOf(frame: FrameState): TrackedHand | null {
+  let best: TrackedHand | null = null, bestArea = 0;
+  for (const h of frame.hands) {
+    if (!h.joints) continue;
+    const xs = h.landmarks.map((p) => p.x), ys = h.landmarks.map((p) => p.y);
+    const area = (Math.max(...xs) - Math.min(...xs)) * (Math.max(...ys) - Math.min(...ys));
+    if (area > bestArea) { bestArea = area; best = h as TrackedHand; }
+  }
+  return best;
+}
+
+/** Where to look for a card beside the fingers: the hand's landmark box widened by its size on every side. */
+function besideHandRegion(landmarks: readonly Vec2[], width: number, height: number): Rect {
+  const xs = landmarks.map((p) => p.x), ys = landmarks.map((p) => p.y);
+  const x0 = Math.min(...xs), x1 = Math.max(...xs), y0 = Math.min(...ys), y1 = Math.max(...ys);
+  const m = Math.max(x1 - x0, y1 - y0);
+  const left = Math.max(0, Math.floor(x0 - m)), top = Math.max(0, Math.floor(y0 - m));
+  return { x: left, y: top, width: Math.min(width, Math.ceil(x1 + m)) - left, height: Math.min(height, Math.ceil(y1 + m)) - top };
+}
+
+/** The palm's unit normal (wrist, index MCP, little MCP), pointing away from the camera. */
+function palmNormal(joints: readonly Vec3[]): Vec3 {
+  const [w, a, b] = [joints[0]!, joints[5]!, joints[17]!];
+  const u = { x: a.x - w.x, y: a.y - w.y, z: a.z - w.z }, v = { x: b.x - w.x, y: b.y - w.y, z: b.z - w.z };
+  let n = { x: u.y * v.z - u.z * v.y, y: u.z * v.x - u.x * v.z, z: u.x * v.y - u.y * v.x };
+  const l = Math.hypot(n.x, n.y, n.z) || 1;
+  n = { x: n.x / l, y: n.y / l, z: n.z / l };
+  return n.z < 0 ? { x: -n.x, y: -n.y, z: -n.z } : n;
+}
+
+interface HandFrameMeasurement {
+  status: 'measured' | 'doubtful' | 'not-found';
+  reason?: string;
+  reasonMessage?: ReasonMessage;
+  detection: CardDetectResult;
+  corners: [Vec2, Vec2, Vec2, Vec2];
+  scale: HandCardScale | null;
+}
+
+/** Detects the card beside the tracked hand on one frozen frame and measures the hand's scale from it. */
+async function measureHandFrame(image: ImageData, hand: TrackedHand, K: Intrinsics, options: { openCVUrl: string; minConfidence?: number }): Promise<HandFrameMeasurement> {
+  const [{ detectCard }, { cardPoseFromCorners }, { handScaleFromCard, MAX_CARD_PALM_ANGLE_DEG }] = await Promise.all([
+    import('../calibration/card-detect.js'),
+    import('../calibration/card-scale.js'),
+    import('../calibration/hand-card-scale.js'),
+  ]);
+  const region = besideHandRegion(hand.landmarks, image.width, image.height);
+  const knuckles = [5, 9, 13, 17].map((i) => hand.joints[i]!.z);
+  const normal = palmNormal(hand.joints);
+  // The card lies at the knuckles' depth for the true hand size, which may be 0.6-1.45 of the factor in force.
+  const expected = { depthMm: knuckles.reduce((a, z) => a + z, 0) / knuckles.length, normal, depthRatio: 1.6, maxTiltDeg: MAX_CARD_PALM_ANGLE_DEG };
+  let detection: CardDetectResult;
+  try {
+    detection = await detectCard(image, { openCVUrl: options.openCVUrl, intrinsics: K, region, expected });
+  } catch (error) {
+    if (error instanceof TryOnError && error.code === 'asset-load-failed') throw error;
+    detection = { corners: null, confidence: 0 as const, reason: String((error as Error).message ?? error) };
+  }
+  if (!detection.corners) {
+    // A card-sized box beside the index finger for the shopper to drag: the knuckles' spread, beyond the hand.
+    const a = hand.landmarks[5]!, b = hand.landmarks[17]!;
+    const s = Math.hypot(a.x - b.x, a.y - b.y);
+    const cx = Math.min(image.width - s, Math.max(s, a.x + (a.x - b.x) * 1.2)), cy = a.y;
+    return {
+      status: 'not-found', reason: detection.reason, detection, scale: null,
+      corners: [{ x: cx - s * 0.6, y: cy - s }, { x: cx + s * 0.6, y: cy - s }, { x: cx + s * 0.6, y: cy + s }, { x: cx - s * 0.6, y: cy + s }],
+    };
+  }
+  const corners = detection.corners.map((p) => ({ ...p })) as [Vec2, Vec2, Vec2, Vec2];
+  const scale = handScaleAt(corners, hand, normal, K, cardPoseFromCorners, handScaleFromCard);
+  let reasonMessage: ReasonMessage | undefined;
+  const own = (key: MessageKey) => {
+    reasonMessage = { key };
+    return formatMessage('en', key);
+  };
+  let reason: string | undefined;
+  if (!scale) reason = own('card.reason.no-pose');
+  else if (detection.faceConsistent === false) reason = own('card.reason.not-by-hand');
+  else if (detection.confidence < (options.minConfidence ?? 0.8)) {
+    reason = own(detection.edgeSupport < 0.9 || detection.edgeResidualPx > 0.3 ? 'card.reason.faint' : 'card.reason.shape');
+  } else if (!scale.plausible) reason = own(scale.cardPalmAngleDeg > MAX_CARD_PALM_ANGLE_DEG ? 'card.reason.hand-tilt' : 'card.reason.hand-size');
+  return { status: reason ? 'doubtful' : 'measured', reason, ...(reasonMessage ? { reasonMessage } : {}), detection, corners, scale };
+}
+
+/** The hand's scale from four corners, or null when the card's pose or the knuckles' rays do not solve. */
+function handScaleAt(
+  corners: Vec2[], hand: TrackedHand, normal: Vec3, K: Intrinsics,
+  pose: typeof import('../calibration/card-scale.js').cardPoseFromCorners, scaleFrom: typeof import('../calibration/hand-card-scale.js').handScaleFromCard,
+): HandCardScale | null {
+  try {
+    return scaleFrom(pose(corners, K), { joints: hand.joints, landmarks: hand.landmarks, factorInForce: hand.scale.factor, palmNormal: normal }, K);
+  } catch {
+    return null;
+  }
+}
+
+/** `runHandCardFlow` on the frame taken when it was called (`shot`). */
+export async function runHandCardFlow(host: CardFlowHost, shot: { image: ImageData; frame: FrameState } | null, options: CardScaleOptions): Promise<HandScaleResult> {
+  const hand = shot ? handOf(shot.frame) : null;
+  if (!shot || !hand) {
+    throw new TryOnError('scale-failed', 'No hand is tracked: hold your open hand to the camera with the card flat beside your fingers, then try again.');
+  }
+  const { image, frame } = shot;
+  const K: Intrinsics = frame.intrinsics;
+  const first = await measureHandFrame(image, hand, K, { openCVUrl: host.openCVUrl, minConfidence: options.autoConfirmConfidence ?? 0.8 });
+  const corners = first.corners;
+  const detected = first.detection.corners !== null;
+  let adjusted = false;
+  if (!(options.autoConfirm && first.status === 'measured')) {
+    const note = first.status === 'measured' ? undefined : { text: first.reason, message: first.reasonMessage };
+    adjusted = await editCorners(host, image, corners, detected ? first.detection.confidence : 0, note, first.status === 'doubtful', options.signal);
+  }
+  const [{ cardPoseFromCorners }, { handScaleFromCard }] = await Promise.all([import('../calibration/card-scale.js'), import('../calibration/hand-card-scale.js')]);
+  const scale = !adjusted && first.scale ? first.scale : handScaleAt(corners, hand, palmNormal(hand.joints), K, cardPoseFromCorners, handScaleFromCard);
+  if (!scale) throw new TryOnError('scale-failed', 'These corners do not give a card pose: measure again and place the four corners on the card\'s outer corners.');
+  if (!scale.plausible) throw new TryOnError('scale-failed', `The card cannot be used: ${scale.doubt}. Measure again.`);
+  return {
+    factor: scale.factor, expectedError: scale.expectedError, cardPalmAngleDeg: scale.cardPalmAngleDeg,
+    corners, detectionConfidence: detected ? first.detection.confidence : 0, adjusted, measuredAt: new Date().toISOString(),
+  };
+}
 
 /** Why the editor opened: the reason in English (the detector's or the SDK's own) and, for the SDK's own, its message. */
 interface EditorNote {

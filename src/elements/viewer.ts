@@ -9,7 +9,7 @@
  * See docs/viewer.md for every option, event, error code, part and custom property.
  */
 import type { TryOnEventMap, TryOnFitDetail, TrackingState } from '../core/events.js';
-import type { FrameState, IntrinsicsSource, ShopperMeasurements } from '../core/frame-state.js';
+import type { FrameState, HandScaleInfo, IntrinsicsSource, ShopperMeasurements } from '../core/frame-state.js';
 import type { MountOptions, Session } from '../session/session.js';
 import type { ProductBase, SizeOption } from '../items/contract.js';
 import type { ObjectFit } from '../math/projection.js';
@@ -19,7 +19,7 @@ import type { CalibrationProfile } from '../storage/index.js';
 import type { LightNormalization } from '../tracking/protocol.js';
 import type { CalibrateOptions, CalibrationResult } from './calibration-flow.js';
 import type { CardCalibrateOptions, CardCalibrationResult } from './card-calibration-flow.js';
-import type { CardScaleOptions, CardScaleResult } from './card-flow.js';
+import type { CardScaleOptions, CardScaleResult, HandScaleResult } from './card-flow.js';
 import { OBSERVED_ATTRIBUTES, attributeOwner, defineAttributeProperties, type MirrorOption, type ViewerStatus } from './viewer/attributes.js';
 import { createViewerContext, createViewerSession, type ViewerContext } from './viewer/controller.js';
 import type { MeasurementsChange } from './viewer/measurements-controller.js';
@@ -51,7 +51,7 @@ const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
  * @attr tracking - Reflected: idle, searching, tracking, lost.
  * @attr source - Reflected: camera, image or video.
  * @attr mirrored - Reflected: present when the view is mirrored.
- * @attr calibrating - Reflected: present while calibrate() or measureCardScale() runs.
+ * @attr calibrating - Reflected: present while calibrate(), measureCardScale() or measureHandScale() runs.
  * @attr mount-failed - Reflected: present when mount() failed and no product is shown; the error overlay says why.
  * @prop {'auto' | 'true' | 'false'} mirror - 'auto' (default: mirror the live user-facing camera only), 'true' or 'false'.
  * @fires tryon-ready - The source runs and its first frame was tracked. Detail: TryOnReadyDetail.
@@ -81,8 +81,8 @@ const ElementBase = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
  * @csspart calibration - The layer the calibration and card overlays are drawn in.
  * @csspart calibration-hand - calibrate(): the tracked hand drawing.
  * @csspart calibration-panel - calibrate(): the instructions panel (its children: calibration-prompt, calibration-tilts, calibration-progress, calibration-status, calibration-cancel).
- * @csspart card-editor - measureCardScale(): the frozen frame with draggable corners.
- * @csspart card-panel - measureCardScale(): the panel (card-prompt, card-confirm, card-cancel).
+ * @csspart card-editor - measureCardScale() and measureHandScale(): the frozen frame with draggable corners.
+ * @csspart card-panel - measureCardScale() and measureHandScale(): the panel (card-prompt, card-confirm, card-cancel).
  * @cssprop --tryon-aspect-ratio - Element aspect ratio (default 4 / 3).
  * @cssprop --tryon-background - Background behind the media (default #111).
  * @cssprop --tryon-foreground - Text colour of overlays (default #fff).
@@ -178,6 +178,18 @@ export class TryOnViewer extends ElementBase {
    */
   setMeasurements(change: MeasurementsChange): Promise<ShopperMeasurements> { return this.ctx.measurements.set(change); }
 
+  /**
+   * The shopper's hand size over an average adult hand, measured with a card (`measureHandScale()`) and
+   * kept on this device, or null: every tracked hand then has the average-hand prior's scale (7 %).
+   */
+  get handScale(): HandScaleInfo | null {
+    const h = this.ctx.measurements.handScale;
+    return h ? { ...h } : null;
+  }
+
+  /** Forgets the shopper's card-measured hand size (hands go back to the average-hand prior); emits `tryon-measurements-change`. */
+  clearHandScale(): Promise<void> { return this.ctx.measurements.setHandScale(null); }
+
   /** The last frame state the item saw (read-only; for integrations and debugging). */
   get frameState(): FrameState | null { return this.session?.lastFrame ?? null; }
   /** Advanced: the three.js scene, camera and renderer, for integrators adding their own objects (mm, camera frame). */
@@ -266,6 +278,22 @@ export class TryOnViewer extends ElementBase {
    */
   async measureCardScale(options: CardScaleOptions = {}): Promise<CardScaleResult> {
     return this.ctx.calibration.measureCardScale(options);
+  }
+
+  /**
+   * Measures the shopper's hand size with an ID-1 card held flat beside the fingers of an open hand (in the
+   * plane of the palm, touching the index finger's side): detects the card in the current frame beside the
+   * tracked hand (the corner editor opens unless `autoConfirm` and the detection is beyond doubt), sets
+   * every hand's metric scale from it (`HandState.scale.source` 'card', about 2 % instead of the prior's
+   * 7 %: rings and watches are sized with it) and stores it with the shopper's measurements on this
+   * device (not per camera: the measurement does not depend on the focal length), unless `store: false`.
+   * Emits `tryon-measurements-change`. Starts the camera or `src` if nothing runs, tracks hands for the
+   * measurement and waits up to 10 s for one. Rejects with `scale-failed` (no hand, no usable card, a card
+   * tilted against the hand or giving an impossible hand size), `camera-unavailable`, `aborted` or
+   * `asset-load-failed` (opencv, hand model).
+   */
+  async measureHandScale(options: CardScaleOptions = {}): Promise<HandScaleResult> {
+    return this.ctx.calibration.measureHandScale(options);
   }
 
   /**

@@ -4,7 +4,7 @@
  */
 export { createProfileStore, DEFAULT_NAMESPACE } from './store.js';
 export { cameraKey, toIntrinsics } from './camera.js';
-export { SCHEMA_MARKER, SCHEMA_VERSION, MEASUREMENT_RANGES } from './schema.js';
+export { SCHEMA_MARKER, SCHEMA_VERSION, MEASUREMENT_RANGES, HAND_SCALE_RANGE } from './schema.js';
 export { SHOPPER_KEY } from './types.js';
 export type {
   CalibrationProfile,
@@ -19,6 +19,7 @@ export type {
   StorageWarningCode,
   StoredCalibrationStatus,
   StoredFaceScale,
+  StoredHandScale,
   StoredHandViews,
   StoredIntrinsics,
   StoredMeasurements,

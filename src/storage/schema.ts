@@ -2,18 +2,18 @@
  * The versioned on-device record: validation, migration from older versions and encoding. Pure: touches no
  * global. See docs/storage.md for the layouts.
  */
-import type { CalibrationProfile, FaceScaleSource, StoredCalibrationStatus, StoredFaceScale, StoredHandViews, StoredIntrinsics, StoredMeasurements } from './types.js';
+import type { CalibrationProfile, FaceScaleSource, StoredCalibrationStatus, StoredFaceScale, StoredHandScale, StoredHandViews, StoredIntrinsics, StoredMeasurements } from './types.js';
 
 /** Marks a record as ours. A record without it is foreign and is never read as a profile nor overwritten. */
 export const SCHEMA_MARKER = 'truesize-tryon/calibration-profile';
 
 /** The schema version this SDK writes. Bump it together with a new entry in {@link MIGRATIONS}. */
-export const SCHEMA_VERSION = 3;
+export const SCHEMA_VERSION = 4;
 
 /** The stored envelope at {@link SCHEMA_VERSION}. */
-export interface ProfileRecordV3 {
+export interface ProfileRecordV4 {
   schema: typeof SCHEMA_MARKER;
-  version: 3;
+  version: 4;
   profile: CalibrationProfile;
 }
 
@@ -69,7 +69,16 @@ export const MIGRATIONS: Readonly<Record<number, (record: JsonObject) => JsonObj
    * it and call such a profile corrupt, so the version goes up: v2 SDKs leave v3 entries alone.
    */
   2: (r) => ({ ...r, version: 3 }),
+  /**
+   * v4 adds the shopper's card-measured `handScale` part, which may be the shopper profile's only part. A
+   * v3 reader would drop it and call such a profile corrupt, and its setMeasurements would write the
+   * shopper record without it: the version goes up, so v3 SDKs leave v4 entries alone.
+   */
+  3: (r) => ({ ...r, version: 4 }),
 };
+
+/** The range a stored hand scale factor must lie in (a child's hand to a large adult's, over MediaPipe's average). */
+export const HAND_SCALE_RANGE: readonly [number, number] = [0.6, 1.45];
 
 /** The range each stored measure must lie in, mm (adult and child heads; wrists). */
 export const MEASUREMENT_RANGES: Readonly<Record<'headCircumferenceMm' | 'wristCircumferenceMm', readonly [number, number]>> = {
@@ -130,7 +139,7 @@ export function decodeEntry(raw: unknown): DecodedEntry {
 }
 
 /** Builds the record to store. The profile must have passed {@link validateProfile}. */
-export function encodeRecord(profile: CalibrationProfile): ProfileRecordV3 {
+export function encodeRecord(profile: CalibrationProfile): ProfileRecordV4 {
   return { schema: SCHEMA_MARKER, version: SCHEMA_VERSION, profile };
 }
 
@@ -158,8 +167,13 @@ export function validateProfile(value: unknown): Validated {
     if (typeof r === 'string') return { ok: false, error: r };
     out.measurements = r;
   }
-  if (out.intrinsics === undefined && out.faceScale === undefined && out.measurements === undefined) {
-    return fail('profile', 'holds none of intrinsics, faceScale, measurements');
+  if (value['handScale'] !== undefined) {
+    const r = validateHandScale(value['handScale']);
+    if (typeof r === 'string') return { ok: false, error: r };
+    out.handScale = r;
+  }
+  if (out.intrinsics === undefined && out.faceScale === undefined && out.measurements === undefined && out.handScale === undefined) {
+    return fail('profile', 'holds none of intrinsics, faceScale, measurements, handScale');
   }
   // The stored views only seed a later refinement: views that do not validate are dropped, the rest of the
   // profile is kept.
@@ -272,6 +286,18 @@ function validateMeasurements(v: unknown): StoredMeasurements | string {
     return msg(p, 'needs headCircumferenceMm or wristCircumferenceMm');
   }
   return out;
+}
+
+function validateHandScale(v: unknown): StoredHandScale | string {
+  const p = 'profile.handScale';
+  if (!isObject(v)) return msg(p, 'must be an object');
+  const { factor, expectedError, source, measuredAt } = v;
+  const [lo, hi] = HAND_SCALE_RANGE;
+  if (!isFiniteNumber(factor) || factor < lo || factor > hi) return msg(`${p}.factor`, `must be a number in ${lo}..${hi}`);
+  if (!isFiniteNumber(expectedError) || expectedError < 0 || expectedError > 0.2) return msg(`${p}.expectedError`, 'must be a number in 0..0.2');
+  if (source !== 'card') return msg(`${p}.source`, "must be 'card'");
+  if (!isIsoDateTime(measuredAt)) return msg(`${p}.measuredAt`, 'must be an ISO 8601 date-time string');
+  return { factor, expectedError, source, measuredAt };
 }
 
 function fail(path: string, what: string): Validated {

@@ -7,7 +7,7 @@ import {
   type RawBackend,
 } from './backends.js';
 import { keyResolution } from './camera.js';
-import { decodeEntry, describeError, encodeRecord, MEASUREMENT_RANGES, SCHEMA_VERSION, validateProfile, type DecodedEntry } from './schema.js';
+import { decodeEntry, describeError, encodeRecord, HAND_SCALE_RANGE, MEASUREMENT_RANGES, SCHEMA_VERSION, validateProfile, type DecodedEntry } from './schema.js';
 import { SHOPPER_KEY } from './types.js';
 import type {
   MeasurementsChange,
@@ -17,6 +17,7 @@ import type {
   StorageBackendName,
   StorageBackendOption,
   StorageWarning,
+  StoredHandScale,
   StoredMeasurements,
 } from './types.js';
 
@@ -189,12 +190,13 @@ export function createProfileStore(options: ProfileStoreOptions = {}): ProfileSt
       }
       const shopper = key === SHOPPER_KEY;
       const p = checked.profile;
-      if (shopper !== (p.measurements !== undefined) || (shopper && (p.intrinsics || p.faceScale || p.handViews))) {
+      const shoppers = p.measurements !== undefined || p.handScale !== undefined;
+      if (shopper !== shoppers || (shopper && (p.intrinsics || p.faceScale || p.handViews))) {
         throw new TryOnError(
           'invalid-argument',
           shopper
-            ? `The profile "${SHOPPER_KEY}" holds the shopper's measurements only: store camera calibrations under a cameraKey().`
-            : `Cannot store measurements under "${key}": they are the shopper's, not a camera's; use setMeasurements().`,
+            ? `The profile "${SHOPPER_KEY}" holds the shopper's measurements and hand size only: store camera calibrations under a cameraKey().`
+            : `Cannot store measurements or a hand size under "${key}": they are the shopper's, not a camera's; use setMeasurements() or setHandScale().`,
         );
       }
       const size = keyResolution(key);
@@ -278,7 +280,8 @@ export function createProfileStore(options: ProfileStoreOptions = {}): ProfileSt
       if (typeof change !== 'object' || change === null) {
         throw new TryOnError('invalid-argument', 'setMeasurements() takes an object such as { headCircumferenceMm: 572 }.');
       }
-      const next: Partial<StoredMeasurements> = { ...((await store.getMeasurements()) ?? {}) };
+      const current = await store.get(SHOPPER_KEY);
+      const next: Partial<StoredMeasurements> = { ...(current?.measurements ?? {}) };
       for (const name of ['headCircumferenceMm', 'wristCircumferenceMm'] as const) {
         const v = change[name];
         if (v === undefined) continue;
@@ -296,13 +299,39 @@ export function createProfileStore(options: ProfileStoreOptions = {}): ProfileSt
         }
         next[name] = v;
       }
+      const handScale = current?.handScale;
       if (next.headCircumferenceMm === undefined && next.wristCircumferenceMm === undefined) {
-        await store.delete(SHOPPER_KEY);
+        if (handScale) await store.put(SHOPPER_KEY, { handScale });
+        else await store.delete(SHOPPER_KEY);
         return null;
       }
       const measurements: StoredMeasurements = { ...next, updatedAt: new Date().toISOString() };
-      await store.put(SHOPPER_KEY, { measurements });
+      await store.put(SHOPPER_KEY, { measurements, ...(handScale ? { handScale } : {}) });
       return measurements;
+    },
+
+    async getHandScale() {
+      return (await store.get(SHOPPER_KEY))?.handScale ?? null;
+    },
+
+    async setHandScale(scale) {
+      const current = await store.get(SHOPPER_KEY);
+      const measurements = current?.measurements;
+      if (scale === null) {
+        if (measurements) await store.put(SHOPPER_KEY, { measurements });
+        else if (current) await store.delete(SHOPPER_KEY);
+        return null;
+      }
+      const [lo, hi] = HAND_SCALE_RANGE;
+      if (typeof scale !== 'object' || !(typeof scale.factor === 'number' && scale.factor >= lo && scale.factor <= hi)) {
+        throw new TryOnError('invalid-argument', `setHandScale() takes { factor, expectedError } with a factor in ${lo}..${hi} (the hand's size over an average adult hand; got ${JSON.stringify(scale?.factor)}).`);
+      }
+      if (!(typeof scale.expectedError === 'number' && scale.expectedError >= 0 && scale.expectedError <= 0.2)) {
+        throw new TryOnError('invalid-argument', `setHandScale(): expectedError must be a relative error in 0..0.2 (got ${JSON.stringify(scale.expectedError)}).`);
+      }
+      const handScale: StoredHandScale = { factor: scale.factor, expectedError: scale.expectedError, source: 'card', measuredAt: scale.measuredAt ?? new Date().toISOString() };
+      await store.put(SHOPPER_KEY, { ...(measurements ? { measurements } : {}), handScale });
+      return handScale;
     },
 
     async clear() {

@@ -77,6 +77,22 @@ export interface StoredMeasurements {
 }
 
 /**
+ * The shopper's hand size over MediaPipe's average hand, measured with an ID-1 card held flat beside the
+ * fingers (`measureHandScale()`). Stored under {@link SHOPPER_KEY} with the tape measurements: a hand's size
+ * does not change with the camera (the measurement does not depend on the focal length, see
+ * src/calibration/hand-card-scale.ts).
+ */
+export interface StoredHandScale {
+  /** The hand's size over MediaPipe's average adult hand, 0.6 to 1.45. */
+  factor: number;
+  /** Relative error of the factor, one sigma (0.02 = 2 %), 0 to 0.2. */
+  expectedError: number;
+  source: 'card';
+  /** When it was measured, as an ISO 8601 date-time string. */
+  measuredAt: string;
+}
+
+/**
  * What the store keeps per camera key. Each part is optional, so a face scale can be stored without
  * intrinsics and vice versa, but a profile holds at least one part.
  */
@@ -87,6 +103,8 @@ export interface CalibrationProfile {
   handViews?: StoredHandViews;
   /** The shopper's tape measurements (schema v3), in the profile under {@link SHOPPER_KEY} only. */
   measurements?: StoredMeasurements;
+  /** The shopper's card-measured hand size (schema v4), in the profile under {@link SHOPPER_KEY} only. */
+  handScale?: StoredHandScale;
 }
 
 /** The argument of {@link ProfileStore.setMeasurements}: mm per measure; null removes it. */
@@ -196,6 +214,14 @@ export interface ProfileStore {
    * what is now stored (null when nothing is left).
    */
   setMeasurements(change: MeasurementsChange): Promise<StoredMeasurements | null>;
+  /** The shopper's card-measured hand size, or null when none (or the entry is unusable: it warns). */
+  getHandScale(): Promise<StoredHandScale | null>;
+  /**
+   * Stores the shopper's hand size (`null` removes it), beside the tape measurements, which are kept.
+   * Rejects with `'invalid-argument'` for a factor outside 0.6-1.45 or an error outside 0-0.2 (nothing is
+   * written) and `'storage-failed'` as `put` does. Resolves with what is now stored.
+   */
+  setHandScale(scale: Omit<StoredHandScale, 'source' | 'measuredAt'> & { measuredAt?: string } | null): Promise<StoredHandScale | null>;
   /** Removes every entry in this namespace (valid or not): the "forget my calibration" action. */
   clear(): Promise<void>;
 }

@@ -8,7 +8,7 @@
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
-import { cameraFromK, createRenderer, createRoomScene, loadRiggedHand } from './helpers/hand-render.js';
+import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv } from './helpers/hand-render.js';
 import { HandTracker } from '/src/tracking/hand/hand-tracks.ts';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { placeRing } from '/src/items/ring/placement.ts';
@@ -19,12 +19,10 @@ const K = { width: 1280, height: 720, fx: 1000, fy: 1000, cx: 639.5, cy: 359.5 }
 const MP = ['wrist', 'thumb-metacarpal', 'thumb-phalanx-proximal', 'thumb-phalanx-distal', 'thumb-tip',
   ...['index', 'middle', 'ring', 'pinky'].flatMap((f) => ['phalanx-proximal', 'phalanx-intermediate', 'phalanx-distal', 'tip'].map((j) => `${f}-finger-${j}`))];
 const PALM_EDGES = [[0, 5], [0, 9], [0, 13], [0, 17], [5, 9], [9, 13], [13, 17]];
-const toCv = (v) => ({ x: v.x * 1000, y: -v.y * 1000, z: -v.z * 1000 }); // scene metres -> OpenCV mm
 const sub = (a, b) => ({ x: a.x - b.x, y: a.y - b.y, z: a.z - b.z });
 const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
 const len = (a) => Math.hypot(a.x, a.y, a.z);
 const unit = (a) => { const l = len(a); return { x: a.x / l, y: a.y / l, z: a.z / l }; };
-const cross = (a, b) => ({ x: a.y * b.z - a.z * b.y, y: a.z * b.x - a.x * b.z, z: a.x * b.y - a.y * b.x });
 
 describe('ring on the rendered rigged hand (known pose, K and scale)', function () {
   this.timeout(600000);
@@ -79,24 +77,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       const back = unit(sub(toCv(new THREE.Vector3(0, 0, -1).applyMatrix4(hand.object.matrixWorld)), toCv(new THREE.Vector3(0, 0, 0).applyMatrix4(hand.object.matrixWorld))));
       const topErr = (Math.acos(Math.min(1, dot({ x: p.pose.rotation[2], y: p.pose.rotation[5], z: p.pose.rotation[8] }, back))) * 180) / Math.PI;
       // Truth breadth: skinned vertices of the ring finger's proximal phalanx within 3 mm of the band's plane.
-      const mesh = hand.mesh;
-      const bones = mesh.skeleton.bones;
-      const si = mesh.geometry.attributes.skinIndex, sw = mesh.geometry.attributes.skinWeight;
-      const across = unit(cross(tAxis, unit(tc)));
-      let lo = Infinity, hi = -Infinity, n = 0;
-      const v = new THREE.Vector3();
-      for (let i = 0; i < si.count; i++) {
-        let best = 0, bi = -1;
-        for (let k = 0; k < 4; k++) if (sw.getComponent(i, k) > best) { best = sw.getComponent(i, k); bi = si.getComponent(i, k); }
-        if (bones[bi]?.name !== 'ring-finger-phalanx-proximal') continue;
-        mesh.getVertexPosition(i, v);
-        const q = toCv(v.applyMatrix4(mesh.matrixWorld));
-        const d = sub(q, tc);
-        if (Math.abs(dot(d, tAxis)) > 3) continue;
-        const s = dot(d, across);
-        lo = Math.min(lo, s); hi = Math.max(hi, s); n++;
-      }
-      const trueBreadth = hi - lo;
+      const { breadth: trueBreadth, vertices: n } = fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', tc, tAxis);
       const data = new Uint8Array(K.width * K.height);
       for (let i = 0; i < data.length; i++) data[i] = Math.round(0.299 * img.data[i * 4] + 0.587 * img.data[i * 4 + 1] + 0.114 * img.data[i * 4 + 2]);
       const m = measureFinger({ intrinsics: K, segmentation: null, imageSize: { width: K.width, height: K.height } }, { ...h, image: { width: K.width, height: K.height, data } }, p, 'ring', 13, 14, 0.5);

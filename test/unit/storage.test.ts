@@ -550,7 +550,7 @@ describe('schema versions and migration', () => {
 
   it('reads a v1 record as the current version (the new parts are optional)', () => {
     const v1 = { schema: SCHEMA_MARKER, version: 1, profile: { intrinsics: intrinsics(), faceScale: FACE } };
-    expect(SCHEMA_VERSION).toBe(3);
+    expect(SCHEMA_VERSION).toBe(4);
     expect(decodeEntry(JSON.stringify(v1))).toEqual({ kind: 'ok', version: 1, profile: { intrinsics: intrinsics(), faceScale: FACE } });
   });
 
@@ -647,7 +647,7 @@ describe('shopper measurements', () => {
     const reread = await createProfileStore({ backend: 'localstorage' }).getMeasurements();
     expect(reread).toMatchObject({ headCircumferenceMm: 572, wristCircumferenceMm: 168.5 });
     const raw = JSON.parse(ls.map.get(`truesize-tryon:profile:${SHOPPER_KEY}`)!);
-    expect(raw).toMatchObject({ schema: SCHEMA_MARKER, version: 3, profile: { measurements: { headCircumferenceMm: 572, wristCircumferenceMm: 168.5 } } });
+    expect(raw).toMatchObject({ schema: SCHEMA_MARKER, version: 4, profile: { measurements: { headCircumferenceMm: 572, wristCircumferenceMm: 168.5 } } });
     expect(await store.setMeasurements({ headCircumferenceMm: null })).toMatchObject({ wristCircumferenceMm: 168.5 });
     expect((await store.getMeasurements())!.headCircumferenceMm).toBeUndefined();
     expect(await store.setMeasurements({ wristCircumferenceMm: null })).toBeNull();
@@ -695,5 +695,67 @@ describe('shopper measurements', () => {
     const v2 = { schema: SCHEMA_MARKER, version: 2, profile: { faceScale: FACE } };
     expect(decodeEntry(v2)).toEqual({ kind: 'ok', version: 2, profile: { faceScale: FACE } });
     expect(validateProfile({ measurements: { updatedAt: '2026-01-01T00:00:00Z' } })).toEqual({ ok: false, error: 'profile.measurements needs headCircumferenceMm or wristCircumferenceMm' });
+  });
+});
+
+// ---------------------------------------------------------------------------------------------------------
+// Schema v4: the shopper's card-measured hand size, beside the tape measurements
+
+describe('shopper hand scale', () => {
+  afterEach(() => {
+    delete (globalThis as { localStorage?: unknown }).localStorage;
+  });
+  const SHOPPER_LS = `truesize-tryon:profile:${SHOPPER_KEY}`;
+
+  it('stores, reads back from a new store, and removes the hand scale, keeping the tape measurements either way', async () => {
+    const ls = installLocalStorage(new FakeLocalStorage());
+    const store = createProfileStore({ backend: 'localstorage' });
+    expect(await store.getHandScale()).toBeNull();
+    await store.setMeasurements({ wristCircumferenceMm: 165 });
+    const set = await store.setHandScale({ factor: 1.07, expectedError: 0.021 });
+    expect(set).toMatchObject({ factor: 1.07, expectedError: 0.021, source: 'card' });
+    expect(Number.isFinite(Date.parse(set!.measuredAt))).toBe(true);
+    const again = createProfileStore({ backend: 'localstorage' });
+    expect(await again.getHandScale()).toEqual(set);
+    expect(await again.getMeasurements()).toMatchObject({ wristCircumferenceMm: 165 });
+    expect(JSON.parse(ls.map.get(SHOPPER_LS)!)).toMatchObject({ version: 4, profile: { handScale: { factor: 1.07 }, measurements: { wristCircumferenceMm: 165 } } });
+    // Changing the measurements keeps the hand scale, and clearing them leaves it alone.
+    await store.setMeasurements({ headCircumferenceMm: 570 });
+    expect((await store.getHandScale())!.factor).toBe(1.07);
+    await store.setMeasurements({ headCircumferenceMm: null, wristCircumferenceMm: null });
+    expect(await store.getMeasurements()).toBeNull();
+    expect((await store.getHandScale())!.factor).toBe(1.07);
+    expect((await store.list()).length).toBe(0);
+    expect(await store.setHandScale(null)).toBeNull();
+    expect(ls.map.has(SHOPPER_LS)).toBe(false);
+  });
+
+  it('rejects a factor or an error out of range with invalid-argument and writes nothing', async () => {
+    const ls = installLocalStorage(new FakeLocalStorage());
+    const store = createProfileStore({ backend: 'localstorage' });
+    await store.setHandScale({ factor: 0.95, expectedError: 0.02 });
+    const before = ls.map.get(SHOPPER_LS);
+    for (const bad of [{ factor: 0.5, expectedError: 0.02 }, { factor: 1.6, expectedError: 0.02 }, { factor: Number.NaN, expectedError: 0.02 }, { factor: 1, expectedError: 0.5 }, { factor: 1, expectedError: -0.1 }]) {
+      await expect(store.setHandScale(bad)).rejects.toMatchObject({ code: 'invalid-argument' });
+    }
+    expect(ls.map.get(SHOPPER_LS)).toBe(before);
+    await expect(store.put(KEY, { intrinsics: intrinsics(), handScale: { factor: 1, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z' } })).rejects.toMatchObject({ code: 'invalid-argument' });
+  });
+
+  it('a corrupt stored hand scale makes the shopper record unusable (warned), and a new value replaces it', async () => {
+    const ls = installLocalStorage(new FakeLocalStorage());
+    ls.map.set(SHOPPER_LS, JSON.stringify({ schema: SCHEMA_MARKER, version: 4, profile: { handScale: { factor: 7, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z' } } }));
+    const warnings: StorageWarning[] = [];
+    const store = createProfileStore({ backend: 'localstorage', onWarning: (w) => warnings.push(w) });
+    expect(await store.getHandScale()).toBeNull();
+    expect(warnings.map((w) => w.code)).toEqual(['corrupt-entry']);
+    expect(validateProfile({ handScale: { factor: 7, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z' } })).toEqual({ ok: false, error: 'profile.handScale.factor must be a number in 0.6..1.45' });
+    expect(await store.setHandScale({ factor: 1.02, expectedError: 0.02 })).toMatchObject({ factor: 1.02 });
+  });
+
+  it('a v3 shopper record reads as before; a v3 SDK sees a v4 record as newer', () => {
+    const v3 = { schema: SCHEMA_MARKER, version: 3, profile: { measurements: { headCircumferenceMm: 570, updatedAt: '2026-01-01T00:00:00Z' } } };
+    expect(decodeEntry(v3)).toEqual({ kind: 'ok', version: 3, profile: v3.profile });
+    expect(MIGRATIONS[3]!({ ...v3 })).toMatchObject({ version: 4 });
   });
 });

@@ -16,10 +16,11 @@ import { MAX_STORED_HAND_VIEWS } from '../../storage/schema.js';
 import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../../tracking/canonical-face.js';
 import { runCalibrationFlow, type CalibrateOptions, type CalibrationResult } from '../calibration-flow.js';
 import { runCardCalibrationFlow, type CardCalibrateOptions, type CardCalibrationResult } from '../card-calibration-flow.js';
-import { runCardFlow, type CardScaleOptions, type CardScaleResult } from '../card-flow.js';
+import { runCardFlow, runHandCardFlow, type CardFlowHost, type CardScaleOptions, type CardScaleResult, type HandScaleResult } from '../card-flow.js';
 import { isVideoUrl } from '../frame-sources.js';
 import { readAttribute, reflectState } from './attributes.js';
 import type { ViewerContext } from './controller.js';
+import type { Session } from '../../session/session.js';
 
 /** Relative error of a card-measured face scale (docs/scale.md). */
 const CARD_SCALE_ERROR = 0.01;
@@ -326,7 +327,7 @@ export class CalibrationController {
   // ---- measureCardScale() ----------------------------------------------------------------------------
 
   async measureCardScale(options: CardScaleOptions): Promise<CardScaleResult> {
-    const { host, root, source } = this.ctx;
+    const { source } = this.ctx;
     const session = this.ctx.requireSession();
     this.beginCalibrating({ needsMotion: false });
     // Nothing tracks the face without a mounted face item: ask for it while measuring.
@@ -338,26 +339,7 @@ export class CalibrationController {
         source.refresh();
         await this.waitForFace(10000, options.signal);
       }
-      const result = await runCardFlow(
-        {
-          container: this.container(),
-          snapshot: () => {
-            const frame = session.lastFrame;
-            const media = readAttribute(host, 'source') === 'image' ? root.querySelector('img')! : root.querySelector('video')!;
-            const size = source.size();
-            if (!frame || !size) return null;
-            const canvas = document.createElement('canvas');
-            canvas.width = size.width;
-            canvas.height = size.height;
-            const ctx = canvas.getContext('2d', { willReadFrequently: true })!;
-            ctx.drawImage(media, 0, 0, size.width, size.height);
-            return { image: ctx.getImageData(0, 0, size.width, size.height), frame };
-          },
-          layout: () => this.ctx.layout.viewLayout(),
-          openCVUrl: assetUrls(readAttribute(host, 'asset-base'), document.baseURI).opencv,
-        },
-        options,
-      );
+      const result = await runCardFlow(this.cardFlowHost(session), options);
       const profile: CalibrationProfile = {
         ...(this.profile ?? {}),
         faceScale: { irisDiameterMm: result.irisDiameterMm, pupillaryDistanceMm: result.pupillaryDistanceMm, source: 'card', measuredAt: result.measuredAt },
@@ -384,8 +366,72 @@ export class CalibrationController {
     }
   }
 
+  /** The card flows' host: the overlay layer, a frozen frame of the source with its tracked state, the layout. */
+  private cardFlowHost(session: Session): CardFlowHost {
+    const { host, root, source } = this.ctx;
+    return {
+      container: this.container(),
+      snapshot: () => {
+        const frame = session.lastFrame;
+        const media = readAttribute(host, 'source') === 'image' ? root.querySelector('img')! : root.querySelector('video')!;
+        const size = source.size();
+        if (!frame || !size) return null;
+        const canvas = document.createElement('canvas');
+        canvas.width = size.width;
+        canvas.height = size.height;
+        const ctx = canvas.getContext('2d', { willReadFrequently: true })!;
+        ctx.drawImage(media, 0, 0, size.width, size.height);
+        return { image: ctx.getImageData(0, 0, size.width, size.height), frame };
+      },
+      layout: () => this.ctx.layout.viewLayout(),
+      openCVUrl: assetUrls(readAttribute(host, 'asset-base'), document.baseURI).opencv,
+    };
+  }
+
+  // ---- measureHandScale() ----------------------------------------------------------------------------
+
+  /**
+   * The shopper holds an ID-1 card flat beside the fingers of an open hand: the card's plane gives the
+   * knuckles' true depth, hence the hand's size over the average hand (src/calibration/hand-card-scale.ts).
+   * Stored with the shopper's measurements (a hand's size does not depend on the camera) unless
+   * `store: false`; every hand item then uses it (`HandState.scale.source` 'card').
+   */
+  async measureHandScale(options: CardScaleOptions): Promise<HandScaleResult> {
+    const { source } = this.ctx;
+    const session = this.ctx.requireSession();
+    this.beginCalibrating({ needsMotion: false });
+    // Nothing tracks hands without a hand item: ask for them while measuring.
+    session.requestTrackers('hand', true);
+    try {
+      await source.ensureRunning('The hand measurement needs a camera or a photo, and none could be started.');
+      await session.ensureTrackers(['hand']);
+      if (!session.lastFrame?.hands.some((h) => h.joints)) {
+        source.refresh();
+        await this.waitFor((f) => f.hands.some((h) => h.joints), 10000, options.signal,
+          'No hand is tracked: hold your open hand to the camera with the card flat beside your fingers, then try again.');
+      }
+      const result = await runHandCardFlow(this.cardFlowHost(session), options);
+      await this.ctx.measurements.setHandScale({ factor: result.factor, expectedError: result.expectedError, measuredAt: result.measuredAt }, options.store !== false);
+      source.refresh();
+      return result;
+    } catch (error) {
+      const e = toTryOnError(error, 'scale-failed', 'The hand could not be measured with the card');
+      if (e.code !== 'aborted') this.emitError(e);
+      throw e;
+    } finally {
+      this.endCalibrating();
+      session.requestTrackers('hand', false);
+      session.ensureTrackers().catch(() => {});
+    }
+  }
+
   /** Resolves on the first tracked frame with a face; rejects with `scale-failed` after `ms`, `aborted` on the signal. */
   private waitForFace(ms: number, signal?: AbortSignal): Promise<void> {
+    return this.waitFor((frame) => !!frame.face, ms, signal, 'No face is tracked: look at the camera and hold the card flat against your forehead, then try again.');
+  }
+
+  /** Resolves on the first tracked frame that passes `test`; rejects with `scale-failed` (`why`) after `ms`, `aborted` on the signal. */
+  private waitFor(test: (frame: FrameState) => boolean, ms: number, signal: AbortSignal | undefined, why: string): Promise<void> {
     return new Promise<void>((resolve, reject) => {
       const finish = (error: TryOnError | null) => {
         clearTimeout(timer);
@@ -395,13 +441,10 @@ export class CalibrationController {
         else resolve();
       };
       const listener = (frame: FrameState) => {
-        if (frame.face) finish(null);
+        if (test(frame)) finish(null);
       };
       const onAbort = () => finish(new TryOnError('aborted', 'The card measurement was cancelled.'));
-      const timer = setTimeout(
-        () => finish(new TryOnError('scale-failed', 'No face is tracked: look at the camera and hold the card flat against your forehead, then try again.')),
-        ms,
-      );
+      const timer = setTimeout(() => finish(new TryOnError('scale-failed', why)), ms);
       if (signal?.aborted) return onAbort();
       signal?.addEventListener('abort', onAbort);
       this.frameListeners.add(listener);

@@ -8,9 +8,9 @@
  *   attributes.ts             the table of attributes (generated properties, reflection)
  *   layout-controller.ts      the Stage (the only code in elements/ that touches it), view layout, mirroring
  *   source-controller.ts      camera / image / video / srcObject, permissions, start/stop, status
- *   calibration-controller.ts calibrate(), measureCardScale(), profiles, the intrinsics and scale in force
+ *   calibration-controller.ts calibrate(), measureCardScale(), measureHandScale(), profiles, the intrinsics and scale in force
  *   product-controller.ts     mount() / setSize() / unmount() through the session, fit report, mount-failed
- *   measurements-controller.ts the shopper's tape measurements: stored on the device, handed to the items
+ *   measurements-controller.ts the shopper's tape measurements and card-measured hand size: stored on the device, handed to the session
  */
 import { assetUrls } from '../../core/assets.js';
 import { TryOnError } from '../../core/errors.js';
@@ -86,7 +86,10 @@ export function createViewerSession(ctx: ViewerContext, stage: Stage): Session {
     },
     onError: (error) => ctx.emitError(error),
     intrinsicsFor: (w, h) => calibration.resolveIntrinsics(w, h),
-    scale: () => calibration.resolveScale(),
+    scale: () => {
+      const hand = ctx.measurements.handScale;
+      return { ...calibration.resolveScale(), ...(hand ? { hand } : {}) };
+    },
     onFrame: (frame) => {
       source.frameArrived();
       calibration.frameTracked(frame);

@@ -1,12 +1,14 @@
 /**
- * The shopper's tape measurements (head and wrist circumference): typed in on the page (the
- * <tryon-measurement> element or `viewer.setMeasurements()`), kept on the device in the profile store under
- * its shopper key, read back when the viewer connects, and handed to the items each frame, which prefer
- * them to the camera's estimates. `tryon-measurements-change` tells the page.
+ * The shopper's measurements: the tape measurements (head and wrist circumference) typed in on the page (the
+ * <tryon-measurement> element or `viewer.setMeasurements()`) and the hand's size measured with a card
+ * (`measureHandScale()`, whose flow the calibration controller runs). Kept on the device in the profile
+ * store under its shopper key, read back when the viewer connects, and handed to the session each frame:
+ * the tape measurements to the items (which prefer them to the camera's estimates), the hand's size to
+ * the hand tracker (every hand's metric scale). `tryon-measurements-change` tells the page.
  */
 import { TryOnError, toTryOnError } from '../../core/errors.js';
-import type { ShopperMeasurements } from '../../core/frame-state.js';
-import { MEASUREMENT_RANGES, type StoredMeasurements } from '../../storage/index.js';
+import type { HandScaleInfo, ShopperMeasurements } from '../../core/frame-state.js';
+import { MEASUREMENT_RANGES, type StoredHandScale, type StoredMeasurements } from '../../storage/index.js';
 import type { ViewerContext } from './controller.js';
 
 /** `viewer.setMeasurements()`'s argument: mm per measure; null clears it, left out keeps it. */
@@ -22,8 +24,11 @@ function fromStored(m: StoredMeasurements | null): ShopperMeasurements {
   };
 }
 
+const toInfo = (s: StoredHandScale): HandScaleInfo => ({ source: 'card', factor: s.factor, expectedError: s.expectedError });
+
 export class MeasurementsController {
   private current: ShopperMeasurements = {};
+  private hand: HandScaleInfo | null = null;
   private loading: Promise<void> | null = null;
   /** Set once the page changed them: a slower read from storage then does not overwrite them. */
   private changedHere = false;
@@ -35,13 +40,20 @@ export class MeasurementsController {
     return this.current;
   }
 
+  /** The shopper's card-measured hand size, or null (the hand tracker then uses the average-hand prior). */
+  get handScale(): HandScaleInfo | null {
+    return this.hand;
+  }
+
   /** Reads the stored measurements once per connection (storage failures leave none, with a warning). */
   hostConnected(): Promise<void> {
     this.loading ??= (async () => {
       try {
-        const stored = await this.ctx.calibration.profileStore().getMeasurements();
-        if (this.changedHere || !stored) return;
+        const store = this.ctx.calibration.profileStore();
+        const [stored, hand] = await Promise.all([store.getMeasurements(), store.getHandScale()]);
+        if (this.changedHere || (!stored && !hand)) return;
         this.current = fromStored(stored);
+        this.hand = hand ? toInfo(hand) : null;
         this.changed(true);
       } catch (error) {
         this.ctx.emitError(toTryOnError(error, 'storage-failed', 'Could not read the stored measurements'));
@@ -104,8 +116,29 @@ export class MeasurementsController {
     return { ...next };
   }
 
+  /**
+   * Applies a hand size measured with the card (or clears it with null) and stores it unless `store` is
+   * false. When storage fails it still applies for this page, `tryon-error` reports `storage-failed` and the
+   * event says `stored: false`.
+   */
+  async setHandScale(scale: Pick<StoredHandScale, 'factor' | 'expectedError' | 'measuredAt'> | null, store = true): Promise<void> {
+    let saved = store;
+    if (store) {
+      try {
+        await this.ctx.calibration.profileStore().setHandScale(scale);
+      } catch (error) {
+        saved = false;
+        this.ctx.emitError(toTryOnError(error, 'storage-failed', 'Could not store the hand size on this device; it applies until the page closes'));
+      }
+    }
+    this.changedHere = true;
+    this.hand = scale ? { source: 'card', factor: scale.factor, expectedError: scale.expectedError } : null;
+    this.changed(saved);
+  }
+
   private changed(stored: boolean): void {
-    this.ctx.emit('tryon-measurements-change', { ...this.current, stored });
+    const hand = this.hand ? { handScale: { factor: this.hand.factor, expectedError: this.hand.expectedError, source: 'card' as const } } : {};
+    this.ctx.emit('tryon-measurements-change', { ...this.current, ...hand, stored });
     // A still photo is tracked once: track it again so its fit report uses the new measurements.
     this.ctx.source.refresh();
   }

@@ -411,3 +411,39 @@ export function createPhotoPlane(image, cropPx, metresPerPx) {
     },
   };
 }
+
+/** Scene metres (three.js, y up, z towards the viewer) to OpenCV camera millimetres (y down, z forward). */
+export const toCv = (v) => ({ x: v.x * 1000, y: -v.y * 1000, z: -v.z * 1000 });
+
+/**
+ * The rendered finger's breadth across the view at a point of its phalanx, from the skinned mesh itself (the
+ * truth for a finger measurement): the vertices skinned mainly to `bone` (for example
+ * 'ring-finger-phalanx-proximal') within `slabMm` of the plane through `centre` (OpenCV mm) perpendicular to
+ * the phalanx's unit `axis`, their extent along the direction across the finger and the line of sight.
+ * Returns { breadth, vertices }.
+ */
+export function fingerBreadthAt(hand, bone, centre, axis, slabMm = 3) {
+  const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
+  const len = Math.hypot(centre.x, centre.y, centre.z);
+  const view = { x: centre.x / len, y: centre.y / len, z: centre.z / len };
+  const c = { x: axis.y * view.z - axis.z * view.y, y: axis.z * view.x - axis.x * view.z, z: axis.x * view.y - axis.y * view.x };
+  const cl = Math.hypot(c.x, c.y, c.z);
+  const across = { x: c.x / cl, y: c.y / cl, z: c.z / cl };
+  const mesh = hand.mesh;
+  const bones = mesh.skeleton.bones;
+  const si = mesh.geometry.attributes.skinIndex, sw = mesh.geometry.attributes.skinWeight;
+  let lo = Infinity, hi = -Infinity, n = 0;
+  const v = new THREE.Vector3();
+  for (let i = 0; i < si.count; i++) {
+    let best = 0, bi = -1;
+    for (let k = 0; k < 4; k++) if (sw.getComponent(i, k) > best) { best = sw.getComponent(i, k); bi = si.getComponent(i, k); }
+    if (bones[bi]?.name !== bone) continue;
+    mesh.getVertexPosition(i, v);
+    const q = toCv(v.applyMatrix4(mesh.matrixWorld));
+    const d = { x: q.x - centre.x, y: q.y - centre.y, z: q.z - centre.z };
+    if (Math.abs(dot(d, axis)) > slabMm) continue;
+    const s = dot(d, across);
+    lo = Math.min(lo, s); hi = Math.max(hi, s); n++;
+  }
+  return { breadth: hi - lo, vertices: n };
+}
