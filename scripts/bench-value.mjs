@@ -9,16 +9,23 @@
 //   - a card-calibrated K: calibrateFromCardViews (src/calibration/card-calibration.ts) on 10 synthetic card
 //     views of that true camera (0.3 px corner noise, tilts 20-40 degrees, 20-35 cm; seeded),
 // and each item point is drawn with that pose and K and compared with its true projection.
-// Items (today: glasses):
-//   - frame width: the frame front, 140 mm wide at the nose-bridge (lens) plane: drawn width error, %.
+// Items:
+//   - frame width (glasses): the frame front, 140 mm wide at the nose-bridge (lens) plane: drawn width error, %.
 //   - temple tips: the temple ends 15 mm behind the face contour at ear level (landmarks 234 / 454):
 //     drawn position error, mm at the ear (pixels times the true mm per pixel there), worse side.
 //   - PD (distance PD from the near PD by the convergence correction, card-scale.ts: far = near (D + r) / D,
 //     r = 10.5 mm; the near PD from iris scale does not depend on K): error of the far PD, %.
 //   - face distance: error of the metric depth of the iris midpoint, %.
+//   - hat brim (hats): the hat line (src/render/head-anchors.ts, the head model's 24-point loop about 13 mm
+//     above the ears, 80-100 mm behind the iris plane): drawn width error, %; a brim is sized on it.
+//   - ear lobes (earrings): the head model's lobe anchors: drawn position error, mm at the lobe, worse side.
+//   - ring breadth / wrist width (rings, watches): a length read across the hand in pixels is turned into mm
+//     through the hand's depth, which the SDK's hand pose (solveHandPose, src/tracking/hand/hand-pose.ts, on
+//     MediaPipe world landmarks of a real open hand, test/fixtures/calibration-mediapipe-views.json, at their
+//     true scale as a card gives it) recovers with the K in use: error of that depth over fx, %.
 // Env: VALUE_SEED (default 1).
 import { build } from 'esbuild';
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
@@ -37,6 +44,8 @@ await build({
       "export { calibrateFromCardViews } from './src/calibration/card-calibration.ts';",
       "export { EYE_ROTATION_RADIUS_MM, ID1_CARD_MM } from './src/calibration/card-scale.ts';",
       "export { mulberry32, gaussian } from './test/synthetic/random.ts';",
+      "export { HAT_LINE, HEAD_ANCHORS } from './src/render/head-model-data.ts';",
+      "export { solveHandPose } from './src/tracking/hand/hand-pose.ts';",
     ].join('\n'),
     resolveDir: root,
     loader: 'ts',
@@ -45,7 +54,10 @@ await build({
   bundle: true, format: 'esm', platform: 'neutral', target: 'es2022', outfile: esmFile, logLevel: 'error',
 });
 const m = await import(pathToFileURL(esmFile).href);
-const { canonicalFace, POSE_LANDMARKS, POSE_WEIGHTS, FACE, solvePnp, priorIntrinsics, mulMat3, rodriguesXYZ, calibrateFromCardViews, EYE_ROTATION_RADIUS_MM, ID1_CARD_MM, mulberry32, gaussian } = m;
+const { canonicalFace, POSE_LANDMARKS, POSE_WEIGHTS, FACE, solvePnp, priorIntrinsics, mulMat3, rodriguesXYZ, calibrateFromCardViews, EYE_ROTATION_RADIUS_MM, ID1_CARD_MM, mulberry32, gaussian, HAT_LINE, HEAD_ANCHORS, solveHandPose } = m;
+// A real open hand's MediaPipe world landmarks (mm), the hand items' model.
+const views = JSON.parse(readFileSync(join(root, 'test/fixtures/calibration-mediapipe-views.json'), 'utf8'));
+const HAND_MM = views[0].views[0].worldLandmarks.map(([x, y, z]) => ({ x: x * 1000, y: y * 1000, z: z * 1000 }));
 
 const W = 1280, H = 720;
 const FOVS = [50, 60, 70, 80, 90];
@@ -96,6 +108,10 @@ const frameR = { x: bridge.x + 70, y: eyeMid.y, z: bridge.z };
 const earR = face[FACE.rightCheekContour], earL = face[FACE.leftCheekContour];
 const tipR = { ...earR, z: earR.z + 15 }, tipL = { ...earL, z: earL.z + 15 };
 const modelPts = POSE_LANDMARKS.map((i) => face[i]);
+// Head anchors in the same axes (canonical mm times the face's scale; y and z flipped as the face).
+const head = (p) => ({ x: p.x * scale, y: -p.y * scale, z: -p.z * scale });
+const hatLoop = HAT_LINE.loop.map(head);
+const lobes = [HEAD_ANCHORS.earLobeRight, HEAD_ANCHORS.earLobeLeft].map(head);
 const nearPd = Math.hypot(iR.x - iL.x, iR.y - iL.y, iR.z - iL.z);
 
 function measure(Ktrue, Kused, dist, yawDeg, pitchDeg) {
@@ -115,17 +131,40 @@ function measure(Ktrue, Kused, dist, yawDeg, pitchDeg) {
       return (Math.hypot(a.x - b.x, a.y - b.y) * apply(R, t, p).z) / Ktrue.fx;
     }),
   );
+  const spread = (f) => { const xs = hatLoop.map((p) => f(p).x); return Math.max(...xs) - Math.min(...xs); };
+  const hatErr = spread(drawn) / spread(truth) - 1;
+  const lobeErrMm = Math.max(...lobes.map((p) => {
+    const a = drawn(p), b = truth(p);
+    return (Math.hypot(a.x - b.x, a.y - b.y) * apply(R, t, p).z) / Ktrue.fx;
+  }));
   const D = Math.hypot(...Object.values(apply(R, t, eyeMid)));
   const De = Math.hypot(...Object.values(apply(Re, te, eyeMid)));
   const r = EYE_ROTATION_RADIUS_MM;
   const pdErr = (nearPd * (De + r)) / De / ((nearPd * (D + r)) / D) - 1;
-  return { frameErr, tipErrMm, pdErr, depthErr: De / D - 1 };
+  return { frameErr, tipErrMm, pdErr, depthErr: De / D - 1, hatErr, lobeErrMm };
+}
+
+/**
+ * A hand item's length across the hand in mm (px x depth / fx) with the K in use: the open hand at `dist`,
+ * palm to the camera, turned by `yawDeg`, projected through the true K; its pose solved with the used K.
+ * Returns the relative error of depth / fx at the ring finger's base (landmark 13).
+ */
+function handLength(Ktrue, Kused, dist, yawDeg) {
+  const R = rodriguesXYZ(0.2, (yawDeg * Math.PI) / 180, 0.1);
+  const t = { x: 40, y: 20, z: dist };
+  const joints = HAND_MM.map((p) => apply(R, t, p));
+  const image = joints.map((p) => project(Ktrue, p));
+  const solved = solveHandPose(image, HAND_MM, Kused, 1);
+  if (!solved) return NaN;
+  const z = apply(solved.pose.rotation, solved.pose.translation, HAND_MM[13]).z;
+  return (z / Kused.fx) / (joints[13].z / Ktrue.fx) - 1;
 }
 
 const prior = priorIntrinsics(W, H);
 const pct = (x) => `${x >= 0 ? '+' : ''}${(x * 100).toFixed(2)} %`;
 const rows = [];
-const summary = { prior: { frame: [], tip: [], pd: [], depth: [] }, card: { frame: [], tip: [], pd: [], depth: [] } };
+const summary = { prior: { frame: [], tip: [], pd: [], depth: [], hat: [], lobe: [], hand: [] }, card: { frame: [], tip: [], pd: [], depth: [], hat: [], lobe: [], hand: [] } };
+const itemRows = [];
 let k = 0;
 for (const fov of FOVS) {
   const f = W / 2 / Math.tan((fov * Math.PI) / 360);
@@ -136,9 +175,12 @@ for (const fov of FOVS) {
     k++;
     const a = measure(Ktrue, prior, dist, yaw, pitch);
     const b = measure(Ktrue, cal.K, dist, yaw, pitch);
-    for (const [s, v] of [[summary.prior, a], [summary.card, b]]) {
+    const ha = handLength(Ktrue, prior, dist + 50, yaw), hb = handLength(Ktrue, cal.K, dist + 50, yaw);
+    for (const [s, v, h] of [[summary.prior, a, ha], [summary.card, b, hb]]) {
       s.frame.push(Math.abs(v.frameErr)); s.tip.push(v.tipErrMm); s.pd.push(Math.abs(v.pdErr)); s.depth.push(Math.abs(v.depthErr));
+      s.hat.push(Math.abs(v.hatErr)); s.lobe.push(v.lobeErrMm); s.hand.push(Math.abs(h));
     }
+    itemRows.push(`| ${fov} | ${dist / 10} | ${pct(a.hatErr)} / ${pct(b.hatErr)} | ${a.lobeErrMm.toFixed(1)} / ${b.lobeErrMm.toFixed(1)} | ${pct(ha)} / ${pct(hb)} |`);
     rows.push(`| ${fov} | ${(cal.K.fx / f - 1 >= 0 ? '+' : '') + ((cal.K.fx / f - 1) * 100).toFixed(2)} % (±${(cal.relativeStd * 100).toFixed(2)} %) | ${dist / 10} | ${pct(a.depthErr)} / ${pct(b.depthErr)} | ${pct(a.frameErr)} / ${pct(b.frameErr)} | ${a.tipErrMm.toFixed(1)} / ${b.tipErrMm.toFixed(1)} | ${pct(a.pdErr)} / ${pct(b.pdErr)} |`);
   }
 }
@@ -157,3 +199,10 @@ console.log(line('face distance', 'depth', p2));
 console.log(line('frame width at the lens plane', 'frame', p2));
 console.log(line('temple tips at the ears (mm)', 'tip', (x) => x.toFixed(1)));
 console.log(line('distance PD (convergence-corrected)', 'pd', p2));
+console.log(line('hat brim width (at the hat line)', 'hat', p2));
+console.log(line('earring lobe anchors (mm)', 'lobe', (x) => x.toFixed(1)));
+console.log(line('ring breadth / wrist width in mm (hand depth over fx)', 'hand', p2));
+console.log('\nThe other item types, per camera (prior / card-calibrated; the hand 5 cm further than the face):\n');
+console.log('| true FOV (deg) | distance (cm) | hat brim width | ear lobe anchors (mm) | ring breadth, wrist width |');
+console.log('|---|---|---|---|---|');
+for (const r of itemRows) console.log(r);
