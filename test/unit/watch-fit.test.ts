@@ -224,7 +224,7 @@ describe('watchAdvice', () => {
     // 193 mm: 3 mm over, within 3 + 1: good, though the point estimate is out of range.
     const near = watchAdvice(wrist(193, 3), sizes[1]!, sizes);
     expect(near).toMatchObject({ fit: 'good', fits: false, recommendedSize: 'l' });
-    expect(near.advice).toContain('near its loosest setting; L fits with more room');
+    expect(near.advice).toContain('at its loosest setting, about 3 mm tighter than the wrist (within the measurement\'s ± 3 mm); L fits with more room');
     // A sigma that covers it: good.
     expect(watchAdvice(wrist(195, 6), sizes[1]!, sizes).fit).toBe('good');
   });
@@ -235,6 +235,11 @@ describe('watchAdvice', () => {
     expect(watchAdvice(wrist(177, 2), sizes[2]!, sizes).fit).toBe('good');
     expect(watchAdvice(wrist(176, 2), sizes[2]!, sizes).fit).toBe('large');
     expect(watchAdvice(wrist(151, 5), sizes[1]!, sizes).advice).toContain('near its tightest setting');
+    // 1 mm under the strap's tightest: within the tolerance, but past the end, and said so (not "near").
+    const under = watchAdvice(wrist(149, 3), sizes[1]!, sizes);
+    expect(under.fit).toBe('good');
+    expect(under.advice).toContain('should fit, at its tightest setting, about 1 mm looser than the wrist (within the measurement\'s ± 3 mm)');
+    expect(under.advice).not.toContain('near its tightest');
   });
 
   it('recommends, among the ranges that hold the wrist, the one whose centre is nearest (ties: the larger)', () => {

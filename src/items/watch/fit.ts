@@ -289,15 +289,20 @@ export function watchAdvice(wrist: WristForAdvice, size: WatchSize, sizes: reado
     : wrist.source === 'tape' ? 'your tape measurement'
       : wrist.scaleSource === 'card' ? 'measured with the card'
         : wrist.scaleSource === 'profile' ? 'from your saved hand size'
-          : 'estimated from an average hand size; hold a card by your hand to measure it';
+          : 'estimated from an average hand size; hold a card beside your fingers to measure it';
   const who = wrist.source === 'prior' ? 'No wrist measurement yet: an average adult wrist is' : 'Your wrist is';
   const round = `${who} about ${mm0(c)} ± ${mm0(sigma)} mm round${how ? ` (${how})` : ''}.`;
   const strapName = `The ${size.label} strap (${mm0(min)}-${mm0(max)} mm wrists)`;
   let verdict: string;
   if (fit === 'good') {
-    const where = toTightest < sigma && toTightest <= toLoosest ? 'near its tightest setting'
-      : toLoosest < sigma ? 'near its loosest setting'
-        : `${mm0(toTightest)} mm above its tightest setting and ${mm0(toLoosest)} mm below its loosest`;
+    // Within the tolerance but beyond the strap's range: say by how much, not "near" (it is past the end).
+    const past = (by: number, end: 'tightest' | 'loosest', how: 'looser' | 'tighter') =>
+      Math.round(by) >= 1 ? `at its ${end} setting, about ${mm0(by)} mm ${how} than the wrist (within the measurement's ± ${mm0(sigma)} mm)` : `at its ${end} setting`;
+    const where = toTightest < 0 ? past(-toTightest, 'tightest', 'looser')
+      : toLoosest < 0 ? past(-toLoosest, 'loosest', 'tighter')
+        : toTightest < sigma && toTightest <= toLoosest ? 'near its tightest setting'
+          : toLoosest < sigma ? 'near its loosest setting'
+            : `${mm0(toTightest)} mm above its tightest setting and ${mm0(toLoosest)} mm below its loosest`;
     verdict = `${strapName} should fit, ${where}${best.id !== size.id && (toTightest < sigma || toLoosest < sigma) ? `; ${best.label} fits with more room` : ''}.`;
   } else if (fit === 'small') {
     verdict = best.id !== size.id ? `${strapName} looks too short for your wrist; try ${best.label}.` : `${strapName} looks too short for your wrist, and it is the longest offered.`;
