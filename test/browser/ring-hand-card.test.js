@@ -12,6 +12,7 @@ import { assert } from './helpers/assert.js';
 import { waitForEvent } from './helpers/events.js';
 import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv } from './helpers/hand-render.js';
 import { cardMesh } from './helpers/card-scene.js';
+import { placeRing } from '/src/items/ring/placement.ts';
 
 const K = { width: 1280, height: 720, fx: 1000, fy: 1000, cx: 639.5, cy: 359.5 };
 const KNUCKLES = ['index-finger-phalanx-proximal', 'middle-finger-phalanx-proximal', 'ring-finger-phalanx-proximal', 'pinky-finger-phalanx-proximal'];
@@ -65,7 +66,7 @@ async function renderWithCard(hand, pose, seed) {
   const knuckleDepths = KNUCKLES.map((n) => toCv(world(n)).z);
   const mcp = toCv(world('ring-finger-phalanx-proximal')), pip = toCv(world('ring-finger-phalanx-intermediate'));
   const band = lerp(mcp, pip, 0.5);
-  return { url, knuckleDepths, breadth: fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', band, unit(sub(pip, mcp))).breadth };
+  return { url, knuckleDepths, band, axis: unit(sub(pip, mcp)), breadth: fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', band, unit(sub(pip, mcp))).breadth };
 }
 
 async function photoViewer(storage = 'localstorage') {
@@ -114,10 +115,16 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
         await retracked;
         const after = viewer.frameState.hands[0];
         const fit = viewer.fitReportOf('card-ring');
+        // The band's placement under the card's scale against the rig's (0.5 between its ring MCP and PIP).
+        const placed = placeRing(after.joints, after.handedness, 'ring', 0.5);
+        const d = sub(placed.centre, truth.band);
+        const bandAxis = { x: placed.pose.rotation[1], y: placed.pose.rotation[4], z: placed.pose.rotation[7] };
+        const axisDeg = (Math.acos(Math.min(1, bandAxis.x * truth.axis.x + bandAxis.y * truth.axis.y + bandAxis.z * truth.axis.z)) * 180) / Math.PI;
         rows.push({
           pose: pose.name, trueFactor: +trueFactor.toFixed(4), measured: +result.factor.toFixed(4), errPct: +(100 * err).toFixed(2), sigmaPct: +(100 * result.expectedError).toFixed(2),
           cardPalmDeg: +result.cardPalmAngleDeg.toFixed(1), confidence: +result.detectionConfidence.toFixed(2), adjusted: result.adjusted,
           handScaleInFrame: `${after.scale.source} ${after.scale.factor.toFixed(4)}`,
+          bandErrMm: +Math.hypot(d.x, d.y, d.z).toFixed(1), bandDepthErrMm: +d.z.toFixed(1), axisDeg: +axisDeg.toFixed(1),
           breadthMm: fit?.measures?.fingerBreadth !== undefined ? +fit.measures.fingerBreadth.toFixed(2) : null, trueBreadthMm: +truth.breadth.toFixed(2),
           breadthErrMm: fit?.measures?.fingerBreadth !== undefined ? +(fit.measures.fingerBreadth - truth.breadth).toFixed(2) : null,
           recommended: fit?.recommendedSize ?? null, trueUs: +((truth.breadth - 11.63) / 0.8128).toFixed(2), advice: fit?.advice ?? null,
@@ -132,7 +139,7 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
       console.log(JSON.stringify(rows, null, 1));
       for (const r of rows) {
         const met = Math.abs(r.breadthErrMm) <= 0.5;
-        console.log(`${r.pose}: finger breadth with the card ${r.breadthMm} mm against ${r.trueBreadthMm} mm (${r.breadthErrMm} mm; the issue's 0.5 mm ${met ? 'met' : 'NOT MET'}), US ${r.recommended} against ${r.trueUs}`);
+        console.log(`${r.pose}: finger breadth with the card ${r.breadthMm} mm against ${r.trueBreadthMm} mm (${r.breadthErrMm} mm; the issue's 0.5 mm ${met ? 'met' : 'NOT MET'}), US ${r.recommended} against ${r.trueUs}; band ${r.bandErrMm} mm from the rig's (depth ${r.bandDepthErrMm} mm; the issue's 3 mm ${r.bandErrMm <= 3 ? 'met' : 'NOT MET'}), axis ${r.axisDeg} deg (10 deg ${r.axisDeg <= 10 ? 'met' : 'NOT MET'})`);
       }
       // The next visit: a new viewer reads the hand scale back from this device.
       const next = await photoViewer();
