@@ -66,7 +66,7 @@ async function renderWithCard(hand, pose, seed) {
   const knuckleDepths = KNUCKLES.map((n) => toCv(world(n)).z);
   const mcp = toCv(world('ring-finger-phalanx-proximal')), pip = toCv(world('ring-finger-phalanx-intermediate'));
   const band = lerp(mcp, pip, 0.5);
-  return { url, knuckleDepths, band, axis: unit(sub(pip, mcp)), breadth: fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', band, unit(sub(pip, mcp))).breadth };
+  return { url, knuckleDepths, band, mcp, axis: unit(sub(pip, mcp)), breadth: fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', band, unit(sub(pip, mcp))).breadth };
 }
 
 async function photoViewer(storage = 'localstorage') {
@@ -120,6 +120,12 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
         const d = sub(placed.centre, truth.band);
         const bandAxis = { x: placed.pose.rotation[1], y: placed.pose.rotation[4], z: placed.pose.rotation[7] };
         const axisDeg = (Math.acos(Math.min(1, bandAxis.x * truth.axis.x + bandAxis.y * truth.axis.y + bandAxis.z * truth.axis.z)) * 180) / Math.PI;
+        // The mesh's breadth where the SDK reads it (the middle of its sections, 0.575 of its MCP-PIP, taken
+        // onto the rig's phalanx): the measurement's own error, apart from where the band was placed.
+        const [jm, jp] = [after.joints[13], after.joints[14]];
+        const read = lerp(jm, jp, 0.575);
+        const along = (read.x - truth.mcp.x) * truth.axis.x + (read.y - truth.mcp.y) * truth.axis.y + (read.z - truth.mcp.z) * truth.axis.z;
+        const atRead = fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', { x: truth.mcp.x + truth.axis.x * along, y: truth.mcp.y + truth.axis.y * along, z: truth.mcp.z + truth.axis.z * along }, truth.axis).breadth;
         rows.push({
           pose: pose.name, trueFactor: +trueFactor.toFixed(4), measured: +result.factor.toFixed(4), errPct: +(100 * err).toFixed(2), sigmaPct: +(100 * result.expectedError).toFixed(2),
           cardPalmDeg: +result.cardPalmAngleDeg.toFixed(1), confidence: +result.detectionConfidence.toFixed(2), adjusted: result.adjusted,
@@ -127,6 +133,7 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
           bandErrMm: +Math.hypot(d.x, d.y, d.z).toFixed(1), bandDepthErrMm: +d.z.toFixed(1), axisDeg: +axisDeg.toFixed(1),
           breadthMm: fit?.measures?.fingerBreadth !== undefined ? +fit.measures.fingerBreadth.toFixed(2) : null, trueBreadthMm: +truth.breadth.toFixed(2),
           breadthErrMm: fit?.measures?.fingerBreadth !== undefined ? +(fit.measures.fingerBreadth - truth.breadth).toFixed(2) : null,
+          trueBreadthWhereReadMm: +atRead.toFixed(2), breadthErrWhereReadMm: fit?.measures?.fingerBreadth !== undefined ? +(fit.measures.fingerBreadth - atRead).toFixed(2) : null,
           recommended: fit?.recommendedSize ?? null, trueUs: +((truth.breadth - 11.63) / 0.8128).toFixed(2), advice: fit?.advice ?? null,
         });
         assert(result.adjusted === false && result.detectionConfidence >= 0.8, `${pose.name}: the card is detected without the editor (${result.detectionConfidence})`);
@@ -139,7 +146,7 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
       console.log(JSON.stringify(rows, null, 1));
       for (const r of rows) {
         const met = Math.abs(r.breadthErrMm) <= 0.5;
-        console.log(`${r.pose}: finger breadth with the card ${r.breadthMm} mm against ${r.trueBreadthMm} mm (${r.breadthErrMm} mm; the issue's 0.5 mm ${met ? 'met' : 'NOT MET'}), US ${r.recommended} against ${r.trueUs}; band ${r.bandErrMm} mm from the rig's (depth ${r.bandDepthErrMm} mm; the issue's 3 mm ${r.bandErrMm <= 3 ? 'met' : 'NOT MET'}), axis ${r.axisDeg} deg (10 deg ${r.axisDeg <= 10 ? 'met' : 'NOT MET'})`);
+        console.log(`${r.pose}: finger breadth with the card ${r.breadthMm} mm against ${r.trueBreadthMm} mm (${r.breadthErrMm} mm; the issue's 0.5 mm ${met ? 'met' : 'NOT MET'}), US ${r.recommended} against ${r.trueUs}; where the SDK reads it the mesh is ${r.trueBreadthWhereReadMm} mm (${r.breadthErrWhereReadMm} mm); band ${r.bandErrMm} mm from the rig's (depth ${r.bandDepthErrMm} mm; the issue's 3 mm ${r.bandErrMm <= 3 ? 'met' : 'NOT MET'}), axis ${r.axisDeg} deg (10 deg ${r.axisDeg <= 10 ? 'met' : 'NOT MET'})`);
       }
       // The next visit: a new viewer reads the hand scale back from this device.
       const next = await photoViewer();
