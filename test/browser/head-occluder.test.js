@@ -10,13 +10,12 @@
 // head-occluder-<case>-mesh.png (the head model drawn in wireframe over the photo, the face surface in
 // blue, the head anchors and the hat line as dots: to check the alignment by eye).
 import * as THREE from 'three';
-import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { hatLine, headAnchor, HEAD_ANCHOR_NAMES } from '/dist/plugin.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
-import { settle } from './helpers/viewer.js';
+import { canvasOf, drawnOnlyIn, fitTo, insidePolygon, landmarkToCanvas, makeViewer, saveShot } from './helpers/viewer.js';
 
 const FACES = '/assets/media/faces/';
 const FRONTAL = [`${FACES}face_frontal_obama_pd.jpg`, `${FACES}face_frontal_biden_pd.jpg`];
@@ -58,33 +57,34 @@ function yawDeg(face) {
   return (Math.atan2(r[2], -r[8]) * 180) / Math.PI;
 }
 
+/**
+ * One viewer for the file (one tracking worker, one model load), sized to each photo's aspect, 800 px tall
+ * (the photo maps onto the canvas by one scale), the glasses mounted once. Each photo is tracked on all its
+ * still frames (`tryon-photo-tracked`); the photo already shown is not tracked again.
+ */
+let shared = null;
 async function tryOn(url) {
   const img = await loadImage(url);
-  const viewer = document.createElement('tryon-viewer');
-  viewer.setAttribute('asset-base', '/assets/');
-  viewer.setAttribute('mirror', 'false');
-  // Hand occlusion has its own test (hand-occlusion.test.js); off here, where the hand landmarker would
-  // only add its time to every tracked frame.
-  viewer.setAttribute('hand-occlusion', 'off');
-  const h = 800;
-  viewer.style.width = `${Math.round((h * img.naturalWidth) / img.naturalHeight)}px`;
-  viewer.style.height = `${h}px`;
-  viewer.style.display = 'block';
-  document.body.append(viewer);
-  const ready = waitForEvent(viewer, 'tryon-ready');
-  viewer.src = url;
-  await viewer.mount(glasses);
-  await ready;
-  await settle(viewer);
+  const first = !shared;
+  shared ??= makeViewer(img);
+  const viewer = shared;
+  if (first || viewer.src !== url) {
+    fitTo(viewer, img);
+    const tracked = waitForEvent(viewer, 'tryon-photo-tracked', () => true, 120000);
+    viewer.src = url;
+    if (first) await viewer.mount(glasses);
+    assert((await tracked).detail.faceFound, `a face is found on ${url}`);
+    // The layout follows the new size on the next animation frames.
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  }
   const t0 = performance.now();
   while (!viewer.stage.root.getObjectByName('tryon-head-model')) {
     if (performance.now() - t0 > 30000) throw new Error('the head model did not load within 30 s');
     await new Promise((r) => setTimeout(r, 100));
   }
-  return { viewer, img };
+  return { viewer, img, render: renders(viewer) };
 }
 
-const canvasOf = (viewer) => viewer.shadowRoot.querySelector('canvas');
 const byName = (viewer, n) => viewer.stage.root.getObjectByName(n);
 
 /**
@@ -110,31 +110,20 @@ function render(viewer, { hidden = [], head = 'all' } = {}) {
   return ctx.getImageData(0, 0, canvas.width, canvas.height);
 }
 
-/** Pixels drawn in `a` but not in `b` (alpha differs by more than 64). */
-function drawnOnlyIn(a, b) {
-  const out = [];
-  for (let i = 3; i < a.data.length; i += 4) if (a.data[i] - b.data[i] > 64) out.push({ x: ((i - 3) / 4) % a.width, y: Math.floor((i - 3) / 4 / a.width) });
-  return out;
-}
-
-/** The pixels a part draws in a configuration: drawn with it, not without it. */
-function partPixels(viewer, part, head) {
-  return drawnOnlyIn(render(viewer, { head }), render(viewer, { head, hidden: [part] }));
-}
-
-function landmarkToCanvas(viewer, img, id) {
-  const canvas = canvasOf(viewer);
-  const p = viewer.frameState.face.landmarks[id];
-  return { x: (p.x * canvas.width) / img.naturalWidth, y: (p.y * canvas.height) / img.naturalHeight };
-}
-
-function insidePolygon(poly, p) {
-  let inside = false;
-  for (let i = 0, j = poly.length - 1; i < poly.length; j = i++) {
-    const a = poly[i], b = poly[j];
-    if ((a.y > p.y) !== (b.y > p.y) && p.x < ((b.x - a.x) * (p.y - a.y)) / (b.y - a.y) + a.x) inside = !inside;
-  }
-  return inside;
+/**
+ * The renders of one tracked photo, each made once: `render(options)` as above, and `part(name, head)`,
+ * the pixels a part draws in a head configuration (drawn with it, not without it). The viewer must not
+ * change between calls (made again for each photo by tryOn).
+ */
+function renders(viewer) {
+  const frames = new Map(), parts = new Map();
+  const once = (cache, key, make) => {
+    if (!cache.has(key)) cache.set(key, make());
+    return cache.get(key);
+  };
+  const r = (options = {}) => once(frames, JSON.stringify([options.hidden ?? [], options.head ?? 'all']), () => render(viewer, options));
+  r.part = (part, head) => once(parts, `${part} ${head}`, () => drawnOnlyIn(r({ head }), r({ head, hidden: [part] })));
+  return r;
 }
 
 /** A point in the OpenCV camera frame (mm) to canvas pixels, through the items' root (mirror and all). */
@@ -142,14 +131,6 @@ function cameraToCanvas(viewer, p) {
   const canvas = canvasOf(viewer);
   const v = new THREE.Vector3(p.x, -p.y, -p.z).applyMatrix4(viewer.stage.root.matrixWorld).project(viewer.stage.camera);
   return { x: ((v.x + 1) / 2) * canvas.width, y: ((1 - v.y) / 2) * canvas.height };
-}
-
-async function savePng(ctx, name) {
-  const blob = await ctx.canvas.convertToBlob({ type: 'image/png' });
-  const bytes = new Uint8Array(await blob.arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/head-occluder-${name}.png`, content: btoa(bin), encoding: 'base64' });
 }
 
 /** The photo with the canvas over it; with `mesh`, the occluders drawn visibly and the anchors as dots. */
@@ -177,7 +158,7 @@ async function screenshot(viewer, img, name, mesh = false) {
     ctx.fillStyle = '#ff2020';
     for (const n of HEAD_ANCHOR_NAMES) { const q = cameraToCanvas(viewer, headAnchor(face, n)); ctx.beginPath(); ctx.arc(q.x, q.y, 4, 0, 2 * Math.PI); ctx.fill(); }
   }
-  await savePng(ctx, name + (mesh ? '-mesh' : ''));
+  await saveShot(ctx.canvas, `head-occluder-${name}${mesh ? '-mesh' : ''}.png`);
 }
 
 /**
@@ -185,18 +166,18 @@ async function screenshot(viewer, img, name, mesh = false) {
  * compared with another: drawn with `base`, not drawn with `head`. A hole in the front over the cheek
  * shows here.
  */
-function frontCut(viewer, img, head, base) {
+function frontCut(viewer, img, r, head, base) {
   const oval = FACE_OVAL.map((id) => landmarkToCanvas(viewer, img, id));
-  const free = partPixels(viewer, 'front', base).filter((p) => insidePolygon(oval, { x: p.x + 0.5, y: p.y + 0.5 }));
-  const withHead = new Set(partPixels(viewer, 'front', head).map((p) => p.y * 100000 + p.x));
+  const free = r.part('front', base).filter((p) => insidePolygon(oval, { x: p.x + 0.5, y: p.y + 0.5 }));
+  const withHead = new Set(r.part('front', head).map((p) => p.y * 100000 + p.x));
   return { over: free.length, cut: free.filter((p) => !withHead.has(p.y * 100000 + p.x)).length };
 }
 
 /** The front's cuts over the face: by the head model beside the face surface, and by each whole occluder. */
-function frontHoles(viewer, img) {
-  const byModel = frontCut(viewer, img, 'model', 'face');
-  const total = frontCut(viewer, img, 'model', 'none');
-  const totalEllipsoid = frontCut(viewer, img, 'ellipsoid', 'none');
+function frontHoles(viewer, img, r) {
+  const byModel = frontCut(viewer, img, r, 'model', 'face');
+  const total = frontCut(viewer, img, r, 'model', 'none');
+  const totalEllipsoid = frontCut(viewer, img, r, 'ellipsoid', 'none');
   return { over: byModel.over, byModel: byModel.cut, total: total.cut, totalEllipsoid: totalEllipsoid.cut };
 }
 
@@ -211,38 +192,31 @@ const holesLog = (h) => `front over the face ${h.over} px: cut by the head model
 
 describe('the generic head occluder on real photos (real MediaPipe, real WebGL)', function () {
   this.timeout(300000);
+  after(() => shared?.remove());
 
   it('downloads the head model only when a face item is mounted, once', async () => {
     assert(headModelRequests() === 0, `no head model request before any viewer mounts (got ${headModelRequests()})`);
     const { viewer } = await tryOn(FRONTAL[0]);
-    try {
-      const entry = performance.getEntriesByType('resource').find((e) => e.name.endsWith(HEAD_MODEL_FILE));
-      console.log(`head model: ${entry.name}, ${entry.encodedBodySize || entry.transferSize} bytes over the wire, ${entry.decodedBodySize} decoded, ${entry.duration.toFixed(0)} ms`);
-      assert(new URL(entry.name).pathname === `/assets/models/${HEAD_MODEL_FILE}`, `from the asset base (${entry.name})`);
-      assert(headModelRequests() === 1, `one request (${headModelRequests()})`);
-      assert(!byName(viewer, 'tryon-head-ellipsoid').visible, 'the ellipsoid is off once the head model is in');
-    } finally {
-      viewer.remove();
-    }
+    const entry = performance.getEntriesByType('resource').find((e) => e.name.endsWith(HEAD_MODEL_FILE));
+    console.log(`head model: ${entry.name}, ${entry.encodedBodySize || entry.transferSize} bytes over the wire, ${entry.decodedBodySize} decoded, ${entry.duration.toFixed(0)} ms`);
+    assert(new URL(entry.name).pathname === `/assets/models/${HEAD_MODEL_FILE}`, `from the asset base (${entry.name})`);
+    assert(headModelRequests() === 1, `one request (${headModelRequests()})`);
+    assert(!byName(viewer, 'tryon-head-ellipsoid').visible, 'the ellipsoid is off once the head model is in');
   });
 
   for (const url of FRONTAL) {
     const name = url.split('/').pop().replace(/\..*$/, '');
     it(`${name}: frontal, both temples drawn, the front not cut over the face`, async () => {
-      const { viewer, img } = await tryOn(url);
-      try {
-        await screenshot(viewer, img, name);
-        await screenshot(viewer, img, name, true);
-        const counts = {};
-        for (const head of ['model', 'ellipsoid', 'face']) counts[head] = ['temple-left', 'temple-right'].map((t) => partPixels(viewer, t, head).length);
-        const holes = frontHoles(viewer, img);
-        console.log(`${name}: temples left/right drawn ${counts.model.join('/')} px with the head model, ${counts.ellipsoid.join('/')} with the ellipsoid, ` +
-          `${counts.face.join('/')} with the face surface alone; ${holesLog(holes)}`);
-        for (const [i, side] of [[0, 'left'], [1, 'right']]) assert(counts.model[i] > 20, `the ${side} temple is drawn (${counts.model[i]} px)`);
-        assertNoHoles(holes);
-      } finally {
-        viewer.remove();
-      }
+      const { viewer, img, render: px } = await tryOn(url);
+      await screenshot(viewer, img, name);
+      await screenshot(viewer, img, name, true);
+      const counts = {};
+      for (const head of ['model', 'ellipsoid', 'face']) counts[head] = ['temple-left', 'temple-right'].map((t) => px.part(t, head).length);
+      const holes = frontHoles(viewer, img, px);
+      console.log(`${name}: temples left/right drawn ${counts.model.join('/')} px with the head model, ${counts.ellipsoid.join('/')} with the ellipsoid, ` +
+        `${counts.face.join('/')} with the face surface alone; ${holesLog(holes)}`);
+      for (const [i, side] of [[0, 'left'], [1, 'right']]) assert(counts.model[i] > 20, `the ${side} temple is drawn (${counts.model[i]} px)`);
+      assertNoHoles(holes);
     });
   }
 
@@ -252,29 +226,25 @@ describe('the generic head occluder on real photos (real MediaPipe, real WebGL)'
   ];
   for (const [source, shot, minYaw] of turned) {
     it(`${shot} (yaw over ${minYaw} deg): far temple hidden, near temple drawn, the front not cut over the cheek`, async () => {
-      const { viewer, img } = await tryOn(await source());
-      try {
-        await screenshot(viewer, img, shot);
-        await screenshot(viewer, img, shot, true);
-        const lm = (id) => landmarkToCanvas(viewer, img, id);
-        const nose = lm(1);
-        const rightNear = Math.abs(lm(127).x - nose.x) > Math.abs(lm(356).x - nose.x);
-        const [near, far] = rightNear ? ['right', 'left'] : ['left', 'right'];
-        const r = {};
-        for (const head of ['model', 'ellipsoid', 'none']) r[head] = { near: partPixels(viewer, `temple-${near}`, head).length, far: partPixels(viewer, `temple-${far}`, head).length };
-        const holes = frontHoles(viewer, img);
-        const yaw = yawDeg(viewer.frameState.face);
-        console.log(`${shot}: yaw ${yaw.toFixed(1)} deg; near ${near}; temple px near/far: head model ${r.model.near}/${r.model.far}, ellipsoid ${r.ellipsoid.near}/${r.ellipsoid.far}, ` +
-          `no head occluder ${r.none.near}/${r.none.far}; ${holesLog(holes)}`);
-        assert(Math.abs(yaw) > minYaw, `the head is turned ${yaw.toFixed(1)} deg (over ${minYaw} expected)`);
-        assert(r.none.far > 20, `without a head occluder the far temple shows (${r.none.far} px): the case tests something`);
-        assert(r.model.far < r.none.far * 0.15, `the head model hides the far temple (${r.model.far} of ${r.none.far} px left)`);
-        assert(r.model.near > r.none.near * 0.6, `the head model leaves the near temple drawn (${r.model.near} of ${r.none.near} px)`);
-        assert(r.model.near > 3 * r.model.far, `near ${r.model.near} px vs far ${r.model.far} px`);
-        assertNoHoles(holes);
-      } finally {
-        viewer.remove();
-      }
+      const { viewer, img, render: px } = await tryOn(await source());
+      await screenshot(viewer, img, shot);
+      await screenshot(viewer, img, shot, true);
+      const lm = (id) => landmarkToCanvas(viewer, img, id);
+      const nose = lm(1);
+      const rightNear = Math.abs(lm(127).x - nose.x) > Math.abs(lm(356).x - nose.x);
+      const [near, far] = rightNear ? ['right', 'left'] : ['left', 'right'];
+      const r = {};
+      for (const head of ['model', 'ellipsoid', 'none']) r[head] = { near: px.part(`temple-${near}`, head).length, far: px.part(`temple-${far}`, head).length };
+      const holes = frontHoles(viewer, img, px);
+      const yaw = yawDeg(viewer.frameState.face);
+      console.log(`${shot}: yaw ${yaw.toFixed(1)} deg; near ${near}; temple px near/far: head model ${r.model.near}/${r.model.far}, ellipsoid ${r.ellipsoid.near}/${r.ellipsoid.far}, ` +
+        `no head occluder ${r.none.near}/${r.none.far}; ${holesLog(holes)}`);
+      assert(Math.abs(yaw) > minYaw, `the head is turned ${yaw.toFixed(1)} deg (over ${minYaw} expected)`);
+      assert(r.none.far > 20, `without a head occluder the far temple shows (${r.none.far} px): the case tests something`);
+      assert(r.model.far < r.none.far * 0.15, `the head model hides the far temple (${r.model.far} of ${r.none.far} px left)`);
+      assert(r.model.near > r.none.near * 0.6, `the head model leaves the near temple drawn (${r.model.near} of ${r.none.near} px)`);
+      assert(r.model.near > 3 * r.model.far, `near ${r.model.near} px vs far ${r.model.far} px`);
+      assertNoHoles(holes);
     });
   }
 });

@@ -99,6 +99,14 @@ export function drawn(pixels) {
   };
 }
 
+/** How many pixels a fresh render draws (alpha over `threshold`), with the objects in `hide` hidden. */
+export function drawnCount(viewer, { threshold = 128, hide = [] } = {}) {
+  const { data } = renderPixels(viewer, { hide });
+  let n = 0;
+  for (let i = 3; i < data.length; i += 4) if (data[i] > threshold) n++;
+  return n;
+}
+
 /** A source-image landmark of the tracked face in canvas pixels (the viewer at the image's aspect, not mirrored: one scale). */
 export function landmarkToCanvas(viewer, img, id) {
   const canvas = canvasOf(viewer);
@@ -125,9 +133,9 @@ export function insidePolygon(poly, p) {
   return inside;
 }
 
-/** Writes a Blob, or an OffscreenCanvas as a PNG, to /tmp/shots/<file>. */
+/** Writes a Blob (of any window: an iframe's too), or an OffscreenCanvas as a PNG, to /tmp/shots/<file>. */
 export async function saveShot(source, file) {
-  const blob = source instanceof Blob ? source : await source.convertToBlob({ type: 'image/png' });
+  const blob = typeof source.convertToBlob === 'function' ? await source.convertToBlob({ type: 'image/png' }) : source;
   const bytes = new Uint8Array(await blob.arrayBuffer());
   let bin = '';
   for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
