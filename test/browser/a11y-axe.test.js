@@ -4,6 +4,7 @@
 // photo is tried on, so the fit panel, the size picker with a recommendation, the tape measure and the
 // compare view are in the check. Serious and critical violations fail the test; the rest are logged.
 import { assert } from './helpers/assert.js';
+import { page, until } from './helpers/pages.js';
 
 const AXE = '/node_modules/axe-core/axe.min.js';
 const PAGES = [
@@ -11,28 +12,6 @@ const PAGES = [
   ['/examples/product.html?id=metro-rectangle', true],
   ['/examples/product.html?id=field-40', true],
 ];
-
-async function page(url) {
-  const frame = document.createElement('iframe');
-  frame.style.cssText = 'width:1280px;height:900px;border:0';
-  frame.src = url;
-  document.body.append(frame);
-  await new Promise((resolve, reject) => {
-    frame.onload = resolve;
-    frame.onerror = reject;
-  });
-  return frame;
-}
-
-async function until(fn, timeoutMs, what) {
-  const t0 = performance.now();
-  for (;;) {
-    const v = fn();
-    if (v) return v;
-    if (performance.now() - t0 > timeoutMs) throw new Error(`timed out waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 200));
-  }
-}
 
 async function axeOn(frame) {
   const win = frame.contentWindow;
@@ -58,10 +37,10 @@ describe('accessibility of the demo pages (axe-core)', function () {
 
   for (const [url, tryOn] of PAGES) {
     it(`${url}: no serious or critical violations${tryOn ? ', before and after a sample photo is tried on' : ''}`, async () => {
-      const frame = await page(url);
+      const frame = await page(url, { width: 1280, height: 900 });
       try {
         const doc = frame.contentDocument;
-        await until(() => doc.querySelector('.card, #size-table tbody tr'), 30000, 'the page content');
+        await until('the page content', () => doc.querySelector('.card, #size-table tbody tr'), 30000);
         const check = async (when) => {
           const violations = await axeOn(frame);
           const bad = violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
@@ -72,7 +51,7 @@ describe('accessibility of the demo pages (axe-core)', function () {
         if (tryOn) {
           doc.getElementById('start-photo').click();
           const viewer = doc.getElementById('viewer');
-          await until(() => viewer.fitReport, 120000, 'a fit report on the sample photo');
+          await until('a fit report on the sample photo', () => viewer.fitReport, 120000);
           await new Promise((r) => setTimeout(r, 1000));
           await check('tried on');
         }

@@ -12,17 +12,7 @@ import { runCardFlow } from '/src/elements/card-flow.ts';
 // The flows above come from the sources, with the sources' copy of the message table.
 import { loadMessages as loadSourceMessages } from '/src/elements/messages.ts';
 import { assert, assertEqual } from './helpers/assert.js';
-
-/** Polls until `fn()` is truthy (texts re-render on a MutationObserver or when a table has loaded). */
-async function until(what, fn, ms = 5000) {
-  const t0 = performance.now();
-  for (;;) {
-    const v = fn();
-    if (v) return v;
-    if (performance.now() - t0 > ms) throw new Error(`timed out: ${what}`);
-    await new Promise((r) => setTimeout(r, 20));
-  }
-}
+import { until } from './helpers/pages.js';
 
 /** What a size picker needs of a viewer: sizes, the selected one, setSize (emits tryon-size-change) and a fit report. */
 class StubViewer extends EventTarget {
@@ -102,7 +92,7 @@ describe('elements: keyboard, ARIA and languages', function () {
       const press = async (key, size) => {
         await sendKeys({ press: key });
         assertEqual(focused(), size, `${key} moves focus to ${size}`);
-        await until(`${key}: ${size} checked`, () => checked().join() === size);
+        await until(`${key}: ${size} checked`, () => checked().join() === size, 5000);
         assertEqual(stops().join(), size, `${key}: the tab stop follows`);
         assertEqual(focused(), size, `${key}: focus stays on ${size} after the re-render`);
       };
@@ -157,7 +147,7 @@ describe('elements: keyboard, ARIA and languages', function () {
       assertEqual(root.querySelector('[part~="list"]').getAttribute('aria-label'), 'Größen', 'the nearest lang (an ancestor)');
       assertEqual(label(), 'Für Sie empfohlen');
       wrap.lang = 'en';
-      await until('English after the ancestor changed', () => label() === 'Recommended for you');
+      await until('English after the ancestor changed', () => label() === 'Recommended for you', 5000);
       picker.lang = 'de';
       assertEqual(label(), 'Für Sie empfohlen', 'its own lang attribute wins');
       picker.recommendedText = 'Unsere Wahl';
@@ -192,14 +182,14 @@ describe('elements: keyboard, ARIA and languages', function () {
       const text = (sel, r = root) => r.querySelector(sel).textContent.trim();
       await viewer.start();
       assertEqual(viewer.status, 'camera-denied');
-      await until('German texts', () => text('slot[name="hint"]') === 'Schauen Sie direkt in die Kamera');
+      await until('German texts', () => text('slot[name="hint"]') === 'Schauen Sie direkt in die Kamera', 5000);
       assertEqual(text('.photo-button'), 'Foto auswählen');
       assertEqual(text('slot[name="starting"]'), 'Die Kamera wird gestartet…');
       assert(/verweigert/.test(text('.permission-text')) && /Foto/.test(text('.permission-text')), `German permission text: ${text('.permission-text')}`);
       assert(root.querySelector('.permission-text').getAttribute('role') === 'status', 'the permission text is announced');
       // Back to English: the texts shown follow at once (a MutationObserver on lang).
       viewer.lang = 'en';
-      await until('English hint', () => text('slot[name="hint"]') === 'Look straight at the camera');
+      await until('English hint', () => text('slot[name="hint"]') === 'Look straight at the camera', 5000);
       assertEqual(text('.photo-button'), 'Choose a photo');
       assert(/denied/.test(text('.permission-text')), `English permission text: ${text('.permission-text')}`);
       focusRingAndMotion(viewer, '<tryon-viewer>');
@@ -209,7 +199,7 @@ describe('elements: keyboard, ARIA and languages', function () {
       document.body.append(wrap);
       const inner = makeViewer(wrap);
       const r = inner.shadowRoot;
-      await until('German from the ancestor', () => text('.photo-button', r) === 'Foto auswählen');
+      await until('German from the ancestor', () => text('.photo-button', r) === 'Foto auswählen', 5000);
       // A mount that fails says why in German, the developer's message under it in English.
       const error = await inner.mount({ type: 'glasses', id: 'broken', sizes: [] }).catch((e) => e);
       assertEqual(error.code, 'invalid-spec');
@@ -219,7 +209,7 @@ describe('elements: keyboard, ARIA and languages', function () {
       assertEqual(r.querySelector('.error-detail').getAttribute('lang'), 'en');
       assertEqual(text('.error-detail', r), error.message, 'the developer message, in English');
       wrap.lang = 'en';
-      await until('English error', () => text('.error-text', r).startsWith('The try-on could not start.'));
+      await until('English error', () => text('.error-text', r).startsWith('The try-on could not start.'), 5000);
     } finally {
       navigator.mediaDevices.getUserMedia = original;
       viewer.remove();
@@ -279,7 +269,7 @@ describe('elements: keyboard, ARIA and languages', function () {
     compare.target = new StubViewer(); // no frameState: nothing to compare yet
     try {
       const status = compare.shadowRoot.querySelector('[part=status]');
-      await until('German status', () => status.textContent === 'Die Größen werden verglichen, sobald ein Bild angezeigt wird.');
+      await until('German status', () => status.textContent === 'Die Größen werden verglichen, sobald ein Bild angezeigt wird.', 5000);
       assertEqual(status.getAttribute('role'), 'status');
       assertEqual(compare.shadowRoot.querySelector('[part~="list"]').getAttribute('aria-label'), 'Größen im Vergleich');
       compare.lang = 'en';

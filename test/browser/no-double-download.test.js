@@ -6,19 +6,12 @@
 import '/dist/define.js';
 import { assert, assertEqual } from './helpers/assert.js';
 import { waitForEvent } from './helpers/events.js';
+import { until } from './helpers/pages.js';
 
 const GLASSES = {
   type: 'glasses', id: 'g', units: 'mm',
   sizes: [{ id: 'M', lensWidth: 52, bridgeWidth: 18, templeLength: 145, frameWidth: 135, lensHeight: 40 }],
 };
-
-async function until(predicate, what, timeout = 60000) {
-  const t0 = performance.now();
-  while (!predicate()) {
-    if (performance.now() - t0 > timeout) throw new Error(`timed out waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 50));
-  }
-}
 
 describe('model and wasm downloads', function () {
   this.timeout(240000);
@@ -50,7 +43,7 @@ describe('model and wasm downloads', function () {
 
       // calibrate-start: the hand landmarker joins the running worker
       const calibration = viewer.calibrate({ signal: controller.signal, store: false }).catch((e) => e);
-      await until(() => viewer.shadowRoot.querySelector('[part~="calibration-panel"]'), 'the calibration panel', 90000);
+      await until('the calibration panel', () => viewer.shadowRoot.querySelector('[part~="calibration-panel"]'), 90000);
       // calibrate() shows its panel only once the hand landmarker runs; let a few frames with hands go by
       await new Promise((r) => setTimeout(r, 1500));
       controller.abort();
@@ -63,7 +56,7 @@ describe('model and wasm downloads', function () {
       await viewer.mount({ ...GLASSES, id: 'g2' });
       await new Promise((r) => setTimeout(r, 1000));
       viewer.removeAttribute('hand-occlusion');
-      await until(() => viewer.frameState && viewer.frameState.hands.length > 0, 'a hand tracked for hand occlusion', 60000);
+      await until('a hand tracked for hand occlusion', () => viewer.frameState && viewer.frameState.hands.length > 0, 60000);
 
       const network = requests.filter((r) => r.url.startsWith('http'));
       const counts = new Map();

@@ -4,46 +4,9 @@
 // callbacks (size, fit, tracking, shown in its DOM), glasses are drawn over the eyes, and choosing the other
 // size in the app (the size prop, or setSize through the ref in the JSX example) switches the drawn size.
 import { assert } from './helpers/assert.js';
+import { drawnOverEyes, until } from './helpers/pages.js';
 
 const PHOTO = '/assets/media/faces/face_frontal_obama_pd.jpg';
-const LEFT_IRIS = 468;
-const RIGHT_IRIS = 473;
-
-async function until(what, check, timeout = 90000) {
-  const t0 = performance.now();
-  for (;;) {
-    const v = check();
-    if (v) return v;
-    if (performance.now() - t0 > timeout) throw new Error(`${what}: not within ${timeout} ms`);
-    await new Promise((r) => setTimeout(r, 100));
-  }
-}
-
-/** Glasses pixels (drawn now, read in the same task), their bounding width and centroid distance to the eyes. */
-function glassesPixels(viewer) {
-  viewer.stage.render();
-  const canvas = viewer.shadowRoot.querySelector('canvas');
-  const ctx = document.createElement('canvas').getContext('2d');
-  ctx.canvas.width = canvas.width;
-  ctx.canvas.height = canvas.height;
-  ctx.drawImage(canvas, 0, 0);
-  const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
-  let sx = 0, sy = 0, n = 0, minX = Infinity, maxX = -Infinity;
-  for (let y = 0; y < canvas.height; y++) for (let x = 0; x < canvas.width; x++) {
-    if (data[(y * canvas.width + x) * 4 + 3] > 128) { sx += x; sy += y; n++; minX = Math.min(minX, x); maxX = Math.max(maxX, x); }
-  }
-  const rect = viewer.getBoundingClientRect();
-  const state = viewer.frameState;
-  const { width: iw, height: ih } = state.imageSize;
-  const s = Math.max(rect.width / iw, rect.height / ih);
-  const toScreen = (p) => ({ x: (rect.width - iw * s) / 2 + p.x * s, y: (rect.height - ih * s) / 2 + p.y * s });
-  const a = toScreen(state.face.landmarks[LEFT_IRIS]);
-  const b = toScreen(state.face.landmarks[RIGHT_IRIS]);
-  const eyes = { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
-  const k = rect.width / canvas.width;
-  const drawn = n ? { x: (sx / n) * k, y: (sy / n) * (rect.height / canvas.height) } : null;
-  return { n, width: n ? (maxX - minX + 1) * k : 0, eyeGap: Math.hypot(a.x - b.x, a.y - b.y), off: drawn ? Math.hypot(drawn.x - eyes.x, drawn.y - eyes.y) : Infinity };
-}
 
 async function tryOnPage(variant, major) {
   const iframe = document.createElement('iframe');
@@ -69,22 +32,22 @@ async function tryOnPage(variant, major) {
     assert(viewer.getAttribute('asset-base') === '/assets/' && viewer.getAttribute('src') === PHOTO, `${variant}: props reached the element (asset-base ${viewer.getAttribute('asset-base')}, src ${viewer.getAttribute('src')})`);
 
     // First size: the spec's first (no size chosen yet): the fit and tracking callbacks fill the app's DOM.
-    await until(`${variant}: onFit for size 50`, () => /^size 50: frame 132 mm, face \d+ mm\./.test(text('[data-fit]')));
+    await until(`${variant}: onFit for size 50`, () => /^size 50: frame 132 mm, face \d+ mm\./.test(text('[data-fit]')), 90000);
     assert(text('[data-tracking]') === 'tracking', `${variant}: onTrackingChange (${text('[data-tracking]')})`);
     const buttons = [...doc.querySelectorAll('[data-size]')];
     assert(buttons.map((b) => b.dataset.size).join() === '50,54' && buttons.map((b) => b.textContent).join() === '50-20,54-20', `${variant}: size buttons ${buttons.map((b) => b.textContent)}`);
-    await until(`${variant}: onSizeChange marks 50`, () => buttons[0].getAttribute('aria-checked') === 'true');
+    await until(`${variant}: onSizeChange marks 50`, () => buttons[0].getAttribute('aria-checked') === 'true', 90000);
     assert(viewer.size === '50' && viewer.product?.id === 'round-tortoise', `${variant}: mounted at 50 (${viewer.product?.id} ${viewer.size})`);
     await new Promise((r) => setTimeout(r, 1500)); // the photo's 15 tracked frames
-    const small = glassesPixels(viewer);
+    const small = drawnOverEyes(viewer);
     assert(small.n > 500 && small.off < small.eyeGap * 0.5, `${variant}: glasses over the eyes (${small.n} pixels, ${small.off.toFixed(1)} px off, eye gap ${small.eyeGap.toFixed(1)} px)`);
 
     // The app's other size: state -> size prop (wrapper) or setSize() on the ref (JSX) -> tryon-size-change.
     buttons[1].click();
-    await until(`${variant}: onFit for size 54`, () => /^size 54: frame 140 mm/.test(text('[data-fit]')));
+    await until(`${variant}: onFit for size 54`, () => /^size 54: frame 140 mm/.test(text('[data-fit]')), 90000);
     assert(viewer.size === '54' && buttons[1].getAttribute('aria-checked') === 'true' && buttons[0].getAttribute('aria-checked') === 'false', `${variant}: size 54 selected (viewer ${viewer.size})`);
     await new Promise((r) => setTimeout(r, 1500));
-    const large = glassesPixels(viewer);
+    const large = drawnOverEyes(viewer);
     const ratio = large.width / small.width;
     console.log(`${variant} (${text('[data-react-version]')}): 50 -> ${small.width.toFixed(1)} px wide (${small.n} px), 54 -> ${large.width.toFixed(1)} px wide; ratio ${ratio.toFixed(3)} (frames 140 / 132 = ${(140 / 132).toFixed(3)}); ${text('[data-fit]')}`);
     assert(ratio > 1.02 && ratio < 1.1, `${variant}: the 54 frame is drawn wider than the 50 (${ratio.toFixed(3)})`);

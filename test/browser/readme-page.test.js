@@ -7,20 +7,9 @@
 // the eyes.
 import { assert } from './helpers/assert.js';
 import { waitForEvent } from './helpers/events.js';
+import { drawnOverEyes, until } from './helpers/pages.js';
 
 const PHOTO = '/assets/media/faces/face_frontal_earrings_facepaint_cc0.png';
-const LEFT_IRIS = 468;
-const RIGHT_IRIS = 473;
-
-async function until(what, check, timeout = 90000) {
-  const t0 = performance.now();
-  for (;;) {
-    const v = check();
-    if (v) return v;
-    if (performance.now() - t0 > timeout) throw new Error(`${what}: not within ${timeout} ms`);
-    await new Promise((r) => setTimeout(r, 100));
-  }
-}
 
 async function openPage(path, srcdoc = null) {
   const iframe = document.createElement('iframe');
@@ -52,34 +41,10 @@ async function openPage(path, srcdoc = null) {
     throw new Error(`${error.message}: bare imports the import map does not resolve: [${unmapped.join(', ')}]; URLs not served: [${missing.join(', ')}]`);
   });
   // The page's own mount() resolves (a product is shown) or fails (mount-failed, the viewer says why).
-  await until(`${path}: the page's mount() settled`, () => viewer.product || viewer.hasAttribute('mount-failed'));
+  await until(`${path}: the page's mount() settled`, () => viewer.product || viewer.hasAttribute('mount-failed'), 90000);
   assert(!viewer.hasAttribute('mount-failed'), `${path}: mount failed: ${viewer.shadowRoot.querySelector('.error-text')?.textContent}`);
   assert(errors.length === 0, `${path}: page errors: ${errors.join('; ')}`);
   return { iframe, win, viewer };
-}
-
-/** Glasses pixels on the viewer's canvas, and where the eyes are on screen (object-fit cover, not mirrored). */
-function drawnOverEyes(viewer) {
-  const canvas = viewer.shadowRoot.querySelector('canvas');
-  const ctx = document.createElement('canvas').getContext('2d');
-  ctx.canvas.width = canvas.width;
-  ctx.canvas.height = canvas.height;
-  ctx.drawImage(canvas, 0, 0);
-  const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
-  let sx = 0, sy = 0, n = 0;
-  for (let y = 0; y < canvas.height; y++) for (let x = 0; x < canvas.width; x++) {
-    if (data[(y * canvas.width + x) * 4 + 3] > 128) { sx += x; sy += y; n++; }
-  }
-  const rect = viewer.getBoundingClientRect();
-  const state = viewer.frameState;
-  const { width: iw, height: ih } = state.imageSize;
-  const s = Math.max(rect.width / iw, rect.height / ih);
-  const toScreen = (p) => ({ x: (rect.width - iw * s) / 2 + p.x * s, y: (rect.height - ih * s) / 2 + p.y * s });
-  const a = toScreen(state.face.landmarks[LEFT_IRIS]);
-  const b = toScreen(state.face.landmarks[RIGHT_IRIS]);
-  const eyes = { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
-  const drawn = n ? { x: (sx / n) * (rect.width / canvas.width), y: (sy / n) * (rect.height / canvas.height) } : null;
-  return { n, fraction: n / (canvas.width * canvas.height), eyeGap: Math.hypot(a.x - b.x, a.y - b.y), off: drawn ? Math.hypot(drawn.x - eyes.x, drawn.y - eyes.y) : Infinity };
 }
 
 async function triesOnAPhoto(path, srcdoc = null) {
@@ -90,7 +55,7 @@ async function triesOnAPhoto(path, srcdoc = null) {
     viewer.src = PHOTO;
     const { detail } = await fit;
     await new Promise((r) => iframe.contentWindow.requestAnimationFrame(() => iframe.contentWindow.requestAnimationFrame(r)));
-    const px = drawnOverEyes(viewer);
+    const px = drawnOverEyes(viewer, { render: false });
     console.log(`${path}: ${px.n} glasses pixels (${(px.fraction * 100).toFixed(1)} % of the canvas), centroid ${px.off.toFixed(1)} px from the eyes (gap ${px.eyeGap.toFixed(1)} px); fit frame ${detail.measures.frameWidth} mm, face ${detail.measures.faceWidth.toFixed(0)} mm`);
     assert(px.n > 500, `${path}: glasses drawn (${px.n} pixels)`);
     assert(px.off < px.eyeGap * 0.5, `${path}: glasses over the eyes (${px.off.toFixed(1)} px off, eye gap ${px.eyeGap.toFixed(1)} px)`);

@@ -6,20 +6,9 @@
 // photo the block's settings name.
 import { assert } from './helpers/assert.js';
 import { waitForEvent } from './helpers/events.js';
+import { drawnOverEyes, until } from './helpers/pages.js';
 
-const LEFT_IRIS = 468;
-const RIGHT_IRIS = 473;
 const SDK = /truesize-tryon\.classic\.js|tracking-worker\.js/;
-
-async function until(what, check, timeout = 30000) {
-  const t0 = performance.now();
-  for (;;) {
-    const v = check();
-    if (v) return v;
-    if (performance.now() - t0 > timeout) throw new Error(`${what}: not within ${timeout} ms`);
-    await new Promise((r) => setTimeout(r, 50));
-  }
-}
 
 async function openPage(name) {
   const iframe = document.createElement('iframe');
@@ -44,32 +33,6 @@ async function openPage(name) {
 async function gzipSize(text) {
   const stream = new Blob([text]).stream().pipeThrough(new CompressionStream('gzip'));
   return (await new Response(stream).arrayBuffer()).byteLength;
-}
-
-/** Glasses pixels on the viewer's canvas, and how far their centroid is from the eyes (cover fit, not mirrored). */
-function drawnOverEyes(viewer) {
-  // Drawn now and read in the same task: a WebGL canvas's buffer is not kept after it is composited.
-  viewer.stage.render();
-  const canvas = viewer.shadowRoot.querySelector('canvas');
-  const ctx = document.createElement('canvas').getContext('2d');
-  ctx.canvas.width = canvas.width;
-  ctx.canvas.height = canvas.height;
-  ctx.drawImage(canvas, 0, 0);
-  const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
-  let sx = 0, sy = 0, n = 0;
-  for (let y = 0; y < canvas.height; y++) for (let x = 0; x < canvas.width; x++) {
-    if (data[(y * canvas.width + x) * 4 + 3] > 128) { sx += x; sy += y; n++; }
-  }
-  const rect = viewer.getBoundingClientRect();
-  const state = viewer.frameState;
-  const { width: iw, height: ih } = state.imageSize;
-  const s = Math.max(rect.width / iw, rect.height / ih);
-  const toScreen = (p) => ({ x: (rect.width - iw * s) / 2 + p.x * s, y: (rect.height - ih * s) / 2 + p.y * s });
-  const a = toScreen(state.face.landmarks[LEFT_IRIS]);
-  const b = toScreen(state.face.landmarks[RIGHT_IRIS]);
-  const eyes = { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
-  const drawn = n ? { x: (sx / n) * (rect.width / canvas.width), y: (sy / n) * (rect.height / canvas.height) } : null;
-  return { n, eyeGap: Math.hypot(a.x - b.x, a.y - b.y), off: drawn ? Math.hypot(drawn.x - eyes.x, drawn.y - eyes.y) : Infinity };
 }
 
 describe('Shopify theme app block (examples/shopify, rendered with liquidjs)', function () {
