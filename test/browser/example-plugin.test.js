@@ -6,12 +6,12 @@
 // spec's circumference turned into a breadth here (numerically, not with the plugin's formula) and
 // projected with the frame's intrinsics at the tracked forehead's depth. Screenshots (canvas over the
 // photo) go to /tmp/shots/headband-<case>.png.
-import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { registerItemType, registeredItemTypes } from 'truesize-tryon';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
+import { canvasOf, drawn, makeViewer, renderPixels, screenshot as shot } from './helpers/viewer.js';
 
 const FACES = '/assets/media/faces/';
 const FRONTAL = `${FACES}face_frontal_obama_pd.jpg`;
@@ -53,14 +53,7 @@ function halfBreadth(size, aspect = 0.78) {
 
 async function tryOn(url, productSpec) {
   const img = await loadImage(url);
-  const viewer = document.createElement('tryon-viewer');
-  viewer.setAttribute('asset-base', '/assets/');
-  viewer.setAttribute('mirror', 'false');
-  const h = 800;
-  viewer.style.width = `${Math.round((h * img.naturalWidth) / img.naturalHeight)}px`;
-  viewer.style.height = `${h}px`;
-  viewer.style.display = 'block';
-  document.body.append(viewer);
+  const viewer = makeViewer(img, { handOcclusion: true });
   const tracked = waitForEvent(viewer, 'tryon-photo-tracked', () => true, 120000);
   viewer.src = url;
   await viewer.mount(productSpec);
@@ -69,37 +62,9 @@ async function tryOn(url, productSpec) {
   return { viewer, img };
 }
 
-const canvasOf = (viewer) => viewer.shadowRoot.querySelector('canvas');
-
 /** Renders the stage (optionally without any occluder: the host's and the band's own) and returns its pixels. */
 function render(viewer, { occluders = true } = {}) {
-  const stage = viewer.stage;
-  const hidden = occluders ? [] : [stage.occluders, stage.root.getObjectByName('headband-head')].filter(Boolean);
-  const was = hidden.map((o) => o.visible);
-  hidden.forEach((o) => (o.visible = false));
-  stage.root.updateMatrixWorld(true);
-  stage.render();
-  hidden.forEach((o, i) => (o.visible = was[i]));
-  const canvas = canvasOf(viewer);
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-  ctx.drawImage(canvas, 0, 0);
-  return ctx.getImageData(0, 0, canvas.width, canvas.height);
-}
-
-/** Drawn pixels (alpha over 64): list, count, centroid, bounding box. */
-function drawn(pixels) {
-  const pts = [];
-  for (let i = 3; i < pixels.data.length; i += 4) {
-    if (pixels.data[i] > 64) pts.push({ x: ((i - 3) / 4) % pixels.width, y: Math.floor((i - 3) / 4 / pixels.width) });
-  }
-  const box = { minX: Infinity, maxX: -Infinity, minY: Infinity, maxY: -Infinity };
-  let sx = 0, sy = 0;
-  for (const p of pts) {
-    sx += p.x; sy += p.y;
-    box.minX = Math.min(box.minX, p.x); box.maxX = Math.max(box.maxX, p.x);
-    box.minY = Math.min(box.minY, p.y); box.maxY = Math.max(box.maxY, p.y);
-  }
-  return { pts, count: pts.length, centroid: { x: sx / pts.length, y: sy / pts.length }, box };
+  return renderPixels(viewer, { hide: occluders ? [] : [viewer.stage.occluders, viewer.stage.root.getObjectByName('headband-head')] });
 }
 
 function landmark(viewer, img, id) {
@@ -124,16 +89,7 @@ function faceRefs(viewer, img) {
 }
 
 async function screenshot(viewer, img, name, options) {
-  const canvas = canvasOf(viewer);
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
-  ctx.drawImage(img, 0, 0, canvas.width, canvas.height);
-  render(viewer, options);
-  ctx.drawImage(canvas, 0, 0);
-  const blob = await ctx.canvas.convertToBlob({ type: 'image/png' });
-  const bytes = new Uint8Array(await blob.arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/headband-${name}.png`, content: btoa(bin), encoding: 'base64' });
+  await shot(viewer, img, `headband-${name}.png`, () => render(viewer, options));
 }
 
 /** Horizontal extent (px) of the drawn band: the 2nd to 98th percentile of its columns (antialiasing, stray pixels). */

@@ -5,11 +5,10 @@
 // occluder: the outline (convex hull) of MediaPipe's own 21 hand landmarks, against a render with the hand
 // occluder hidden. (A hand photo pasted over a face was never found by the palm detector, at 5 scales.)
 // Screenshot: /tmp/shots/hand-occlusion.png (canvas over the frame).
-import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
-import { settle } from './helpers/viewer.js';
+import { insidePolygon, saveShot, settle } from './helpers/viewer.js';
 import { mjpegFrames } from './helpers/real-clips.js';
 
 const CLIP = '/assets/media/video/face_thumbsup_dim_640x480_30fps.mjpeg';
@@ -33,15 +32,6 @@ function pixels(viewer, hideHand) {
   const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
   ctx.drawImage(canvas, 0, 0);
   return ctx.getImageData(0, 0, canvas.width, canvas.height);
-}
-
-function insidePolygon(poly, p) {
-  let inside = false;
-  for (let i = 0, j = poly.length - 1; i < poly.length; j = i++) {
-    const a = poly[i], b = poly[j];
-    if ((a.y > p.y) !== (b.y > p.y) && p.x < ((b.x - a.x) * (p.y - a.y)) / (b.y - a.y) + a.x) inside = !inside;
-  }
-  return inside;
 }
 
 /** The convex hull (monotone chain) of points. */
@@ -99,10 +89,7 @@ describe('a hand in front of the face hides the glasses where it covers them', f
     ctx.drawImage(photo, 0, 0, canvas.width, canvas.height);
     viewer.stage.render();
     ctx.drawImage(canvas, 0, 0);
-    const bytes = new Uint8Array(await (await shot.convertToBlob({ type: 'image/png' })).arrayBuffer());
-    let bin = '';
-    for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-    await writeFile({ path: '../../../../tmp/shots/hand-occlusion.png', content: btoa(bin), encoding: 'base64' });
+    await saveShot(shot, 'hand-occlusion.png');
     // The frame passes under the thumb: without the hand occluder it is drawn there.
     assert(without.inside > 200, `the glasses cross the hand region (${without.inside} px)`);
     // With it, at most a sliver at the outline's edge is left.

@@ -7,7 +7,7 @@ import '/dist/define.js';
 import { registerItemType } from 'truesize-tryon';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
-import { settle } from './helpers/viewer.js';
+import { drawnCount, settle } from './helpers/viewer.js';
 
 registerItemType('headband', () => import('/examples/plugins/headband/headband.js').then((m) => m.default));
 
@@ -28,18 +28,7 @@ const band = {
 
 /** Drawn pixels (alpha > 64) of the stage with the named root children hidden. */
 function drawn(viewer, hide = []) {
-  const stage = viewer.stage;
-  const hidden = stage.root.children.filter((o) => hide.some((h) => o.name.includes(h)) && o.visible);
-  hidden.forEach((o) => (o.visible = false));
-  stage.render();
-  hidden.forEach((o) => (o.visible = true));
-  const canvas = viewer.shadowRoot.querySelector('canvas');
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-  ctx.drawImage(canvas, 0, 0);
-  const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
-  let n = 0;
-  for (let i = 3; i < d.length; i += 4) if (d[i] > 64) n++;
-  return n;
+  return drawnCount(viewer, { threshold: 64, hide: viewer.stage.root.children.filter((o) => hide.some((h) => o.name.includes(h)) && o.visible) });
 }
 
 describe('several items at once', function () {

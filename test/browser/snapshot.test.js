@@ -2,11 +2,11 @@
 // file. References that do not come from the snapshot's code: the on-screen composition (the photo element
 // and the WebGL canvas as the page shows them, drawn together here) and the two sizes' own pictures, pixel
 // by pixel. Screenshots: /tmp/shots/snapshot-*.png.
-import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
+import { saveShot } from './helpers/viewer.js';
 
 const PHOTO = '/assets/media/faces/face_frontal_obama_pd.jpg';
 const GLASSES = {
@@ -28,12 +28,7 @@ async function pixelsOf(source, width, height) {
   return g.getImageData(0, 0, width, height);
 }
 
-async function save(blob, name) {
-  const bytes = new Uint8Array(await blob.arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/snapshot-${name}.png`, content: btoa(bin), encoding: 'base64' });
-}
+const save = (blob, name) => saveShot(blob, `snapshot-${name}.png`);
 
 /** Per pixel: the largest channel difference; returns how many differ by more than `tol`, and their box. */
 function diff(a, b, tol) {

@@ -3,42 +3,13 @@
 // mask, real WebGL): the viewer shows a wrist photo, a `tryon-fit` arrives, the fit panel reads a wrist
 // circumference and a suggested size, and the size picker switches the strap. One product page, one photo
 // (the suite runs on 2 cores). Screenshot (the page's photo under the canvas): /tmp/shots/watch-demo-photo.png.
-import { writeFile } from '@web/test-runner-commands';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
-
-async function page(url) {
-  const frame = document.createElement('iframe');
-  frame.style.cssText = 'width:1100px;height:1000px;border:0';
-  const loaded = new Promise((r) => frame.addEventListener('load', r, { once: true }));
-  frame.src = url;
-  document.body.append(frame);
-  await loaded;
-  return frame;
-}
-
-async function until(fn, ms, what) {
-  const t0 = performance.now();
-  while (performance.now() - t0 < ms) {
-    const v = fn();
-    if (v) return v;
-    await new Promise((r) => setTimeout(r, 250));
-  }
-  throw new Error(`timed out waiting for ${what}`);
-}
+import { page, until } from './helpers/pages.js';
+import { drawnCount, saveShot } from './helpers/viewer.js';
 
 /** The canvas's pixels drawn by the watch (the wrist occluder writes depth only). */
-function drawnPixels(viewer) {
-  viewer.stage.root.updateMatrixWorld(true);
-  viewer.stage.render();
-  const canvas = viewer.shadowRoot.querySelector('canvas');
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-  ctx.drawImage(canvas, 0, 0);
-  const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
-  let n = 0;
-  for (let i = 3; i < d.length; i += 4) if (d[i] > 128) n++;
-  return n;
-}
+const drawnPixels = (viewer) => drawnCount(viewer);
 
 /** The photo as the viewer shows it (fit="contain" on the product page: letterboxed) with the canvas over it. */
 async function shot(viewer, name) {
@@ -52,10 +23,7 @@ async function shot(viewer, name) {
   ctx.drawImage(img, (canvas.width - iw * k) / 2, (canvas.height - ih * k) / 2, iw * k, ih * k);
   viewer.stage.render();
   ctx.drawImage(canvas, 0, 0);
-  const bytes = new Uint8Array(await (await ctx.canvas.convertToBlob({ type: 'image/png' })).arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/watch-demo-${name}.png`, content: btoa(bin), encoding: 'base64' });
+  await saveShot(ctx.canvas, `watch-demo-${name}.png`);
 }
 
 describe('watch: the demo shop', function () {
@@ -64,7 +32,7 @@ describe('watch: the demo shop', function () {
   it('lists the watches, each with a Try on link', async () => {
     const shop = await page('/examples/index.html');
     const doc = shop.contentDocument;
-    const cards = await until(() => doc.querySelectorAll('#watch-grid .card').length, 20000, 'the watch cards');
+    const cards = await until('the watch cards', () => doc.querySelectorAll('#watch-grid .card').length, 20000);
     assert(cards === 2, `two watch cards in the shop (${cards})`);
     const links = [...doc.querySelectorAll('#watch-grid .card a.button')].map((a) => [a.textContent, new URL(a.href).search]);
     assert(links.length === 2 && links.every(([t]) => t === 'Try on'), `a Try on link on each card: ${JSON.stringify(links)}`);
@@ -78,7 +46,7 @@ describe('watch: the demo shop', function () {
   it('a watch page tries the watch on a sample wrist photo, and the size picker switches the strap', async () => {
     const product = await page('/examples/product.html?id=field-40');
     const doc = product.contentDocument;
-    const rows = await until(() => doc.querySelectorAll('#size-table tbody tr').length, 20000, 'the size table');
+    const rows = await until('the size table', () => doc.querySelectorAll('#size-table tbody tr').length, 20000);
     assert(rows === 3, `the size table lists S, M, L (${rows})`);
     const firstRow = doc.querySelector('#size-table tbody tr td').textContent;
     assert(firstRow === '135-165 mm', `S fits 135-165 mm wrists (${firstRow})`);
@@ -95,12 +63,12 @@ describe('watch: the demo shop', function () {
     doc.getElementById('start-photo').click();
     await tracked;
     assert(String(viewer.src).endsWith(samples[0]), `the viewer shows the first wrist photo (${viewer.src})`);
-    const fit = await until(() => fits.at(-1), 20000, 'a tryon-fit');
+    const fit = await until('a tryon-fit', () => fits.at(-1), 20000);
     const m = fit.measures;
     assert(fit.sizeId === 'm' && m.strapMin === 150 && m.strapMax === 190, `the report is of the default M strap: ${JSON.stringify(m)}`);
     assert(m.wristCircumference > 100 && m.wristCircumference < 260, `a wrist circumference (${m.wristCircumference})`);
     assert(['s', 'm', 'l'].includes(fit.recommendedSize), `a size is recommended (${fit.recommendedSize})`);
-    const face = await until(() => /\d+ mm/.test(doc.getElementById('fit-face').textContent) && doc.getElementById('fit-face').textContent, 5000, 'the wrist in the fit panel');
+    const face = await until('the wrist in the fit panel', () => /\d+ mm/.test(doc.getElementById('fit-face').textContent) && doc.getElementById('fit-face').textContent, 5000);
     const suggested = doc.getElementById('fit-diff').textContent;
     const hint = doc.getElementById('fit-hint').textContent;
     const drawn = drawnPixels(viewer);
@@ -113,14 +81,14 @@ describe('watch: the demo shop', function () {
 
     // The picker (the SDK's <tryon-size-picker>) switches to L: the table, the facts and the report follow.
     const retracked = waitForEvent(viewer, 'tryon-photo-tracked', () => true, 180000);
-    const button = await until(() => doc.getElementById('picker').shadowRoot?.querySelector('button[data-size="l"]'), 20000, 'the picker');
+    const button = await until('the picker', () => doc.getElementById('picker').shadowRoot?.querySelector('button[data-size="l"]'), 20000);
     button.click();
     await retracked;
-    await until(() => doc.querySelector('#size-table tr[aria-current="true"]')?.dataset.size === 'l', 5000, 'L marked in the size table');
+    await until('L marked in the size table', () => doc.querySelector('#size-table tr[aria-current="true"]')?.dataset.size === 'l', 5000);
     assert(viewer.sizeOf() === 'l', `the viewer wears L (${viewer.sizeOf()})`);
-    const after = await until(() => fits.at(-1)?.sizeId === 'l' && fits.at(-1), 20000, 'a report of L');
+    const after = await until('a report of L', () => fits.at(-1)?.sizeId === 'l' && fits.at(-1), 20000);
     assert(after.measures.strapMin === 170 && after.measures.strapMax === 210, `the report is of L's strap: ${JSON.stringify(after.measures)}`);
-    const strap = await until(() => doc.getElementById('fit-frame').textContent === '170-210 mm' && /\bL strap\b/.test(doc.getElementById('fit-hint').textContent), 5000, "the panel on L's strap");
+    const strap = await until("the panel on L's strap", () => doc.getElementById('fit-frame').textContent === '170-210 mm' && /\bL strap\b/.test(doc.getElementById('fit-hint').textContent), 5000);
     assert(strap, 'the fit panel reads the L strap');
     product.remove();
   });

@@ -3,13 +3,12 @@
 // hand labels (test/fixtures/watch-labels.json: where a watch belongs, read off zoomed crops by eye, how
 // is written there) and the drawn pixels. Screenshots (canvas over the photo, the person mask tinted) go
 // to /tmp/shots/watch-<case>.png. The rendered hand with a known forearm: watch-rendered.test.js.
-import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { readSkeleton } from '/dist/watch.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
-import { settle } from './helpers/viewer.js';
+import { renderPixels, saveShot, settle } from './helpers/viewer.js';
 
 const HANDS = '/assets/media/hands/';
 const { labels: LABELS, how: HOW } = await (await fetch('/test/fixtures/watch-labels.json')).json();
@@ -46,14 +45,7 @@ async function show(url, spec = SPEC, target = (viewer ??= makeViewer())) {
 }
 
 /** The canvas's pixels (the item alone, over transparency). */
-function render(v = viewer) {
-  v.stage.root.updateMatrixWorld(true);
-  v.stage.render();
-  const canvas = v.shadowRoot.querySelector('canvas');
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-  ctx.drawImage(canvas, 0, 0);
-  return ctx.getImageData(0, 0, canvas.width, canvas.height);
-}
+const render = (v = viewer) => renderPixels(v);
 
 async function screenshot(img, name, state, v = viewer) {
   const canvas = v.shadowRoot.querySelector('canvas');
@@ -74,10 +66,7 @@ async function screenshot(img, name, state, v = viewer) {
   }
   render(v);
   g.drawImage(canvas, 0, 0);
-  const bytes = new Uint8Array(await (await out.convertToBlob({ type: 'image/png' })).arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/watch-${name}.png`, content: btoa(bin), encoding: 'base64' });
+  await saveShot(out, `watch-${name}.png`);
 }
 
 const project = (K, p) => ({ x: (K.fx * p.x) / p.z + K.cx, y: (K.fy * p.y) / p.z + K.cy });
