@@ -3,18 +3,20 @@
 // when the jaw drops, and a texture in the canonical UV layout lands where the layout says. The references
 // are MediaPipe's own landmarks of each image (not the mask's geometry) and, for the texture, the canonical
 // model's UV numbers copied here from canonical_face_model.obj. Screenshots go to /tmp/shots/mask-*.png.
-import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
 import { mjpegFrames } from './helpers/real-clips.js';
+import { page, until } from './helpers/pages.js';
+import { drawnCount, saveShot as savePng, screenshot } from './helpers/viewer.js';
 
 const FACES = '/assets/media/faces/';
+// Obama's photo last: the jaw test starts from it (tryOn does not track the photo on show again).
 const PHOTOS = [
   'business-person.png', 'face_dim_darkbg_videoframe.jpg', 'face_frontal_biden_pd.jpg', 'face_frontal_earrings_facepaint_cc0.png',
-  'face_frontal_obama_pd.jpg', 'face_glasses_beard_hat_pexels.jpeg', 'face_glasses_lowres115_cc0.png', 'face_threequarter_backlit_cc0.png',
-  'faces_group_threequarter_glasses_pexels.jpeg',
+  'face_glasses_beard_hat_pexels.jpeg', 'face_glasses_lowres115_cc0.png', 'face_threequarter_backlit_cc0.png',
+  'faces_group_threequarter_glasses_pexels.jpeg', 'face_frontal_obama_pd.jpg',
 ];
 const CLIP = '/assets/media/video/face_thumbsup_dim_640x480_30fps.mjpeg';
 
@@ -25,11 +27,14 @@ const MASK_M = maskSpec();
 /**
  * One viewer for the whole file (one tracking worker, one model load): each call shows `url` at the image's
  * aspect, 800 px tall (the image maps onto the canvas by one scale), mounts `spec` when given, and waits
- * until the photo is tracked (`tryon-photo-tracked`). Each image goes in as a fresh object URL, so showing
- * the same photo again tracks it again.
+ * until the photo is tracked (`tryon-photo-tracked`). Each image goes in as a fresh object URL; a photo's
+ * URL that is on show already with `spec` is not tracked again. `trackedOn` keeps the last frame state of
+ * each photo URL (and the spec it was tracked with).
  */
 let shared = null;
+const trackedOn = new Map();
 async function tryOn(url, spec, width, height) {
+  if (shared?.__shown === url && shared.__maskSpec === spec && spec) return { viewer: shared, tracked: !!shared.frameState?.face };
   if (!shared) {
     shared = document.createElement('tryon-viewer');
     shared.setAttribute('asset-base', '/assets/');
@@ -43,16 +48,19 @@ async function tryOn(url, spec, width, height) {
   const h = 800;
   viewer.style.cssText = `display:block;width:${Math.round((h * width) / height)}px;height:${h}px`;
   const blobUrl = url.startsWith('blob:') ? url : URL.createObjectURL(await (await fetch(url)).blob());
-  const tracked = waitForEvent(viewer, 'tryon-photo-tracked', () => true, 120000);
   viewer.src = blobUrl;
   if (spec && viewer.__maskSpec !== spec) {
     await viewer.mount(spec);
     viewer.__maskSpec = spec;
   }
-  const detail = (await tracked).detail;
+  // Registered after the mount, which tracks the still again: the event is that of every frame with `spec` on.
+  const detail = (await waitForEvent(viewer, 'tryon-photo-tracked', (e) => e.detail.src === blobUrl, 120000)).detail;
+  viewer.__shown = url;
   // The layout follows the new size on the next animation frames.
   await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-  return { viewer, tracked: detail.faceFound && !!viewer.frameState?.face };
+  const ok = detail.faceFound && !!viewer.frameState?.face;
+  if (ok) trackedOn.set(url, { spec: viewer.__maskSpec, frame: viewer.frameState });
+  return { viewer, tracked: ok };
 }
 
 const canvasOf = (viewer) => viewer.shadowRoot.querySelector('canvas');
@@ -101,17 +109,8 @@ function lowerEdge(img, chin, mouth) {
   return edge;
 }
 
-async function saveShot(viewer, image, name) {
-  const canvas = canvasOf(viewer);
-  const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
-  ctx.drawImage(image, 0, 0, canvas.width, canvas.height);
-  viewer.stage.render();
-  ctx.drawImage(canvas, 0, 0);
-  const bytes = new Uint8Array(await (await ctx.canvas.convertToBlob({ type: 'image/png' })).arrayBuffer());
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  await writeFile({ path: `../../../../tmp/shots/mask-${name}.png`, content: btoa(bin), encoding: 'base64' });
-}
+/** The photo under the canvas to /tmp/shots/mask-<name>.png. */
+const saveShot = (viewer, image, name) => screenshot(viewer, image, `mask-${name}.png`, () => viewer.stage.render());
 
 const NOSE_AND_MOUTH = { 'nose tip': 1, 'upper lip': 0, 'lips (upper inner)': 13, 'lips (lower inner)': 14, 'lower lip': 17, 'mouth corner right': 61, 'mouth corner left': 291 };
 const EYES = { 'right eye outer': 33, 'right eye inner': 133, 'left eye outer': 263, 'left eye inner': 362, 'right lower lid': 145, 'left lower lid': 374 };
@@ -290,10 +289,14 @@ describe('mask: per-frame cost', function () {
 
   it('updates (lift, blend, normals, smoothing, fit) in well under the 2 ms frame budget', async () => {
     const photo = `${FACES}face_frontal_obama_pd.jpg`;
-    const img = await loadImage(photo);
-    const v = await tryOn(photo, MASK_M, img.naturalWidth, img.naturalHeight);
-    assert(v.tracked, 'face tracked');
-    const frame = v.viewer.frameState;
+    // The photo's frame state with the M mask: as tracked earlier in the file, or tracked now.
+    let frame = trackedOn.get(photo)?.spec === MASK_M ? trackedOn.get(photo).frame : null;
+    if (!frame) {
+      const img = await loadImage(photo);
+      const v = await tryOn(photo, MASK_M, img.naturalWidth, img.naturalHeight);
+      assert(v.tracked, 'face tracked');
+      frame = v.viewer.frameState;
+    }
     // The built entry (dist/mask.js), driven directly with the tracked frame state.
     const plugin = (await import('/dist/mask.js')).default;
     const product = plugin.validate(maskSpec());
@@ -329,11 +332,17 @@ describe('mask: sizes are physical', function () {
     v.viewer.addEventListener('tryon-fit', (e) => fits.push(e.detail));
     const widths = {};
     for (const id of ['child', 'M', 'L']) {
-      // setSize tracks the photo again: its fit events come with it.
-      const done = waitForEvent(v.viewer, 'tryon-photo-tracked', () => true, 60000);
-      fits.length = 0;
-      await v.viewer.setSize(id);
-      await done;
+      if (v.viewer.size === id) {
+        // The size on show (the spec's first): the photo is tracked with it already, its fit report is final.
+        fits.length = 0;
+        fits.push(v.viewer.fitReport);
+      } else {
+        // setSize tracks the photo again: its fit events come with it.
+        const done = waitForEvent(v.viewer, 'tryon-photo-tracked', () => true, 60000);
+        fits.length = 0;
+        await v.viewer.setSize(id);
+        await done;
+      }
       const pixels = render(v.viewer);
       // The drawn width across the row of the upper lip (landmark 0): mask pixels in that row.
       const row = Math.round(landmark(v.viewer, img.naturalWidth, 0).y);
@@ -354,55 +363,32 @@ describe('mask: sizes are physical', function () {
 
 describe('mask: the demo shop', function () {
   this.timeout(300000);
+  // The page has its own viewer: the file's one goes (a live viewer renders on every display frame).
+  before(() => {
+    shared?.remove();
+    shared = null;
+  });
 
-  /** Loads a demo page in a same-origin iframe and returns its window. */
-  async function page(url) {
-    const frame = document.createElement('iframe');
-    frame.style.cssText = 'width:1100px;height:1000px;border:0';
-    const loaded = new Promise((r) => frame.addEventListener('load', r, { once: true }));
-    frame.src = url;
-    document.body.append(frame);
-    await loaded;
-    return frame;
-  }
-  async function until(fn, ms, what) {
-    const t0 = performance.now();
-    while (performance.now() - t0 < ms) {
-      const v = fn();
-      if (v) return v;
-      await new Promise((r) => setTimeout(r, 250));
-    }
-    throw new Error(`timed out waiting for ${what}`);
-  }
   /** Pixels the viewer's canvas draws (the mask: the occluders write depth only). */
-  function drawnPixels(viewer) {
-    viewer.stage.render();
-    const canvas = viewer.shadowRoot.querySelector('canvas');
-    const ctx = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d', { willReadFrequently: true });
-    ctx.drawImage(canvas, 0, 0);
-    const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
-    let n = 0;
-    for (let i = 3; i < d.length; i += 4) if (d[i] > 128) n++;
-    return n;
-  }
+  const drawnPixels = (viewer) => drawnCount(viewer);
 
   it('lists the masks, and a mask page tries one on a sample photo and on the camera', async () => {
     const shop = await page('/examples/index.html');
-    const cards = await until(() => shop.contentDocument.querySelectorAll('#mask-grid .card').length, 20000, 'the mask cards');
+    const cards = await until('the mask cards', () => shop.contentDocument.querySelectorAll('#mask-grid .card').length, 20000);
     assert(cards === 2, `two mask cards in the shop (${cards})`);
     shop.remove();
 
     const product = await page('/examples/product.html?id=dots-mask');
     const doc = product.contentDocument;
-    const rows = await until(() => doc.querySelectorAll('#size-table tbody tr').length, 20000, 'the size table');
+    const rows = await until('the size table', () => doc.querySelectorAll('#size-table tbody tr').length, 20000);
     assert(rows === 3, `the size table lists S, M, L (${rows})`);
     assert(doc.querySelector('#size-table tbody tr td').textContent === '160 mm', `S is 160 mm wide (${doc.querySelector('#size-table tbody tr td').textContent})`);
     doc.getElementById('start-photo').click();
     const viewer = doc.getElementById('viewer');
-    await until(() => viewer.frameState?.face, 60000, 'a face on the sample photo');
+    await until('a face on the sample photo', () => viewer.frameState?.face, 60000);
     await new Promise((r) => setTimeout(r, 2500));
     const onPhoto = drawnPixels(viewer);
-    const hint = await until(() => doc.getElementById('fit-hint').textContent, 20000, 'the fit advice');
+    const hint = await until('the fit advice', () => doc.getElementById('fit-hint').textContent, 20000);
     console.log(`demo (sample photo): ${onPhoto} mask pixels; fit: "${hint}", face breadth ${doc.getElementById('fit-face').textContent}, mask ${doc.getElementById('fit-frame').textContent}, takes ${doc.getElementById('fit-diff').textContent}`);
     assert(onPhoto > 2000, `the printed mask is drawn on the sample photo (${onPhoto} px)`);
     // The page's photo under the canvas, for the screenshot.
@@ -420,15 +406,12 @@ describe('mask: the demo shop', function () {
       ctx.restore();
       viewer.stage.render();
       ctx.drawImage(canvas, 0, 0);
-      const bytes = new Uint8Array(await (await ctx.canvas.convertToBlob({ type: 'image/png' })).arrayBuffer());
-      let bin = '';
-      for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-      await writeFile({ path: `../../../../tmp/shots/mask-${name}.png`, content: btoa(bin), encoding: 'base64' });
+      await savePng(ctx.canvas, `mask-${name}.png`);
     };
     await shot('demo-polka-photo');
     // The fake camera (web-test-runner.config.mjs: face_thumbsup_dim) through the page's camera button.
     doc.getElementById('use-camera').hidden ? doc.getElementById('start-camera').click() : doc.getElementById('use-camera').click();
-    await until(() => viewer.frameState?.face && doc.getElementById('st-source').textContent.startsWith('camera'), 60000, 'a face on the camera');
+    await until('a face on the camera', () => viewer.frameState?.face && doc.getElementById('st-source').textContent.startsWith('camera'), 60000);
     await new Promise((r) => setTimeout(r, 2500));
     const onCamera = drawnPixels(viewer);
     console.log(`demo (camera): ${onCamera} mask pixels; source ${doc.getElementById('st-source').textContent}`);
