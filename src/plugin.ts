@@ -19,6 +19,7 @@ export type { TryOnErrorCode } from './core/errors.js';
 export { poseToMatrix, pointToScene } from './render/pose-matrix.js';
 // Frees an object's meshes (geometries and materials): what an item's dispose() does with its own.
 export { disposeTree } from './render/dispose-tree.js';
+export { holdModel } from './render/hold-model.js';
 export { applyMat3, axisAngle, identity3, mat3FromQuaternion, mulMat3, quaternionFromMat3, rodrigues, rotationFromRows, transpose3 } from './math/rotation.js';
 export type { Mat3 } from './math/rotation.js';
 export { backProject, projectPoint } from './math/camera.js';

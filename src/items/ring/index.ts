@@ -3,9 +3,9 @@
  * module lazily when a product with `"type": "ring"` is mounted. docs/items/ring.md has the spec, the size
  * systems and their sources, the placement, the measurement and the limits.
  */
-import { Box3, Group, Matrix4, Vector3 } from 'three';
+import { Group, Matrix4 } from 'three';
 import {
-  disposeTree, TryOnError, poseToMatrix,
+  disposeTree, holdModel, TryOnError, poseToMatrix,
   type FitReport, type FrameState, type ItemHost, type ItemInstance, type ItemPlugin, type ItemUpdate, type SizeOption,
 } from '../../plugin.js';
 import { buildFingerOccluder, buildRing } from './geometry.js';
@@ -34,21 +34,6 @@ export type RingMeasure = 'fingerBreadth' | 'fittingDiameter' | 'sizeDiameter' |
 const UNIT_MM = { m: 1000, cm: 10, mm: 1, in: 25.4 } as const;
 const FINGER_NAMES = { thumb: 'thumb', index: 'index finger', middle: 'middle finger', ring: 'ring finger', little: 'little finger' } as const;
 
-/**
- * A glTF ring scaled to a size: centred on its bounding box, then scaled uniformly so that its declared
- * inner diameter (model units) becomes the size's (mm). Its axis is the model's +y, its top +z.
- */
-function fitModel(scene: Group, product: RingProduct, size: RingSize): Group {
-  const holder = new Group();
-  holder.name = 'ring';
-  holder.add(scene);
-  const box = new Box3().setFromObject(scene);
-  const c = box.getCenter(new Vector3());
-  scene.position.set(-c.x, -c.y, -c.z);
-  holder.scale.setScalar(size.innerDiameter / product.model!.innerDiameter);
-  return holder;
-}
-
 class RingInstance implements ItemInstance {
   readonly group = new Group();
   private ring: Group | null = null;
@@ -76,7 +61,8 @@ class RingInstance implements ItemInstance {
     let ring: Group;
     if (this.product.model) {
       if (!this.model) this.model = await this.host.loadGltf(this.host.resolveAsset(this.product.model.url));
-      ring = fitModel(this.model.clone(true), this.product, size);
+      // Its axis is the model's +y, its top +z; its declared inner diameter (model units) becomes the size's (mm).
+      ring = holdModel(this.model.clone(true), 'ring', size.innerDiameter / this.product.model.innerDiameter);
     } else {
       ring = buildRing(size.innerDiameter, this.product.band, this.product.stone).group;
     }

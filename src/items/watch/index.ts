@@ -6,9 +6,9 @@
  * to the arm and towards the back of the hand (placement.ts); the mask's width there measures the wrist
  * (fit.ts). docs/items/watch.md has the spec, the method, the fit model and the limits.
  */
-import { Box3, Group, Matrix4, Vector3 } from 'three';
+import { Group, Matrix4 } from 'three';
 import {
-  disposeTree, TryOnError, pickHand, poseToMatrix,
+  disposeTree, holdModel, TryOnError, pickHand, poseToMatrix,
   type FitReport, type FrameState, type HandState, type ItemHost, type ItemInstance, type ItemPlugin, type ItemUpdate,
   type SegmentationMask, type SizeOption, type Vec2,
 } from '../../plugin.js';
@@ -57,7 +57,6 @@ export interface SkeletonReading {
   widthPx: number | null;
 }
 
-const mm = { m: 1000, cm: 10, mm: 1, in: 25.4 } as const;
 const HALF_TURN_Z = new Matrix4().makeRotationZ(Math.PI);
 
 /**
@@ -144,19 +143,6 @@ const median = (a: readonly number[]): number => {
   return s.length % 2 ? s[h]! : (s[h - 1]! + s[h]!) / 2;
 };
 
-/** A glTF watch scaled to a size: uniformly, so that its declared case diameter becomes the size's. */
-function fitModel(scene: Group, product: WatchProduct, size: WatchSize): Group {
-  const holder = new Group();
-  holder.name = 'watch';
-  holder.add(scene);
-  const box = new Box3().setFromObject(scene);
-  const c = box.getCenter(new Vector3());
-  scene.position.set(-c.x, -c.y, -box.min.z);
-  const model = product.model!;
-  holder.scale.setScalar(size.caseDiameter / (model.caseDiameter * mm[model.units]));
-  return holder;
-}
-
 class WatchInstance implements ItemInstance {
   readonly group = new Group();
   private watch: Group | null = null;
@@ -192,7 +178,9 @@ class WatchInstance implements ItemInstance {
   /** Builds the watch for the size and a wrist: the parametric one hugs the wrist's ellipse. */
   private rebuild(wrist: { breadth: number; thickness: number }): void {
     const next = this.model
-      ? fitModel(this.model.clone(true), this.product, this.size)
+      // Centred on the wrist with its case back (lowest z) on it; its modelled case diameter (in the model's
+      // units) becomes the size's (mm). The units only validate the spec.
+      ? holdModel(this.model.clone(true), 'watch', this.size.caseDiameter / this.product.model!.caseDiameter, 'back')
       : buildWatch({ ...this.product.case, diameter: this.size.caseDiameter }, this.product.strap, wrist);
     if (this.watch) {
       this.group.remove(this.watch);
