@@ -521,6 +521,22 @@ describe('edge cases', () => {
     expect(walkSkeleton(out, { x: 60, y: -50 })).toBeNull();
   });
 
+  it('with a scale, an ROI is sampled down, unclipped: outside the mask reads 0', () => {
+    const data = new Uint8Array(50 * 40).map((_, p) => (p * 37) % 256);
+    const mask: SegmentationMask = { width: 50, height: 40, data };
+    const roi = binarize(mask, { x: -10, y: 20, width: 40, height: 40 }, 100, 0.5);
+    expect(roi).toMatchObject({ x: -10, y: 20, width: 20, height: 20 });
+    for (let j = 0; j < 20; j++) for (let i = 0; i < 20; i++) {
+      const u = Math.floor(-10 + (i + 0.5) / 0.5), v = Math.floor(20 + (j + 0.5) / 0.5);
+      const inside = u >= 0 && u < 50 && v >= 0 && v < 40;
+      expect(roi.data[j * 20 + i]).toBe(inside && data[v * 50 + u]! >= 100 ? 1 : 0);
+    }
+    // At scale 1 it samples every pixel (the same values as the clipped ROI where both exist).
+    const full = binarize(mask, { x: 5, y: 5, width: 10, height: 10 }, 100, 1);
+    const clipped = binarize(mask, { x: 5, y: 5, width: 10, height: 10 }, 100);
+    expect(Array.from(full.data)).toEqual(Array.from(clipped.data));
+  });
+
   it('a start far from any skeleton pixel gives null', () => {
     const sh = bar(64, 64, 0, 5, 20);
     const skel: RoiImage = { data: skeletonize(Uint8Array.from(sh.data), 64, 64), width: 64, height: 64, x: 100, y: 100 };

@@ -15,7 +15,7 @@ import {
 import { watchAdvice, wristFromTape, wristFromWidth, wristPrior, type WristEstimate } from './fit.js';
 import { buildWatch, buildWristOccluder } from './geometry.js';
 import { landmarkPlacement, placeWatch, type WatchPlacement } from './placement.js';
-import { crossSectionWidth, pathTangent, pickTryOnPoint, skeletonize, walkSkeleton } from './skeleton.js';
+import { binarize, crossSectionWidth, pathTangent, pickTryOnPoint, skeletonize, walkSkeleton } from './skeleton.js';
 import { validateWatch, type WatchProduct, type WatchSize } from './spec.js';
 
 export type { WatchProduct, WatchSize, WatchCase, WatchStrap, WatchModel, WatchFit, StrapRange, WatchHand, CaseShape, StrapMaterial } from './spec.js';
@@ -83,17 +83,8 @@ export function readSkeleton(mask: SegmentationMask, hand: HandState, frame: Pic
   const x0 = Math.round(w.x + ax * 1.2 * palm - half), y0 = Math.round(w.y + ay * 1.2 * palm - half);
   const side = Math.round(2 * half);
   const f = Math.min(1, ROI_MAX_PX / side);
-  const n = Math.max(1, Math.round(side * f));
-  // The ROI as 0/1, sampled down to n x n (skeleton.ts's binarize cuts at the mask's own resolution).
-  const bin = new Uint8Array(n * n);
-  for (let j = 0; j < n; j++) {
-    const v = Math.floor(y0 + (j + 0.5) / f);
-    if (v < 0 || v >= mask.height) continue;
-    for (let i = 0; i < n; i++) {
-      const u = Math.floor(x0 + (i + 0.5) / f);
-      if (u >= 0 && u < mask.width && mask.data[v * mask.width + u]! >= 128) bin[j * n + i] = 1;
-    }
-  }
+  // The ROI as 0/1, sampled down to n x n (at most ROI_MAX_PX), unclipped: outside the mask reads 0.
+  const { data: bin, width: n } = binarize(mask, { x: x0, y: y0, width: side, height: side }, 128, f);
   const skel = skeletonize(bin, n, n);
   // Grid pixel i samples mask pixel floor(x0 + (i + 0.5) / f): at f = 1, mask pixel x0 + i.
   const toGrid = (p: Vec2): Vec2 => ({ x: (p.x - x0 + 0.5) * f - 0.5, y: (p.y - y0 + 0.5) * f - 0.5 });

@@ -57,8 +57,15 @@ export interface PixelGrid {
  * The ROI of the mask as 0/1 (1 where confidence >= threshold), clipped to the mask. Thinning wants a
  * binary image, and cutting the ROI first keeps every later step proportional to the ROI, not the frame.
  * An ROI wholly outside the mask gives a 0 x 0 image.
+ *
+ * With `scale` (0 < scale <= 1) the ROI is sampled down instead, not clipped: an image of
+ * round(width x scale) x round(height x scale) px (at least 1) whose pixel (i, j) is mask pixel
+ * (floor(x + (i + 0.5) / scale), floor(y + (j + 0.5) / scale)), 0 outside the mask; its origin is the
+ * ROI's own (x, y rounded). The watch samples a large wrist's ROI down to at most 256 px so that thinning
+ * costs the same whatever the hand's size.
  */
-export function binarize(mask: SegmentationMask, roi: Roi, threshold = 128): RoiImage {
+export function binarize(mask: SegmentationMask, roi: Roi, threshold = 128, scale?: number): RoiImage {
+  if (scale !== undefined) return sampleDown(mask, roi, threshold, scale);
   const x0 = Math.max(0, Math.floor(roi.x)), y0 = Math.max(0, Math.floor(roi.y));
   const x1 = Math.min(mask.width, Math.ceil(roi.x + roi.width)), y1 = Math.min(mask.height, Math.ceil(roi.y + roi.height));
   const width = Math.max(0, x1 - x0), height = Math.max(0, y1 - y0);
@@ -67,6 +74,21 @@ export function binarize(mask: SegmentationMask, roi: Roi, threshold = 128): Roi
   for (let j = 0; j < height; j++) {
     const s = (y0 + j) * mw + x0, d = j * width;
     for (let i = 0; i < width; i++) data[d + i] = src[s + i]! >= threshold ? 1 : 0;
+  }
+  return { data, width, height, x: x0, y: y0 };
+}
+
+function sampleDown(mask: SegmentationMask, roi: Roi, threshold: number, scale: number): RoiImage {
+  const x0 = Math.round(roi.x), y0 = Math.round(roi.y);
+  const width = Math.max(1, Math.round(roi.width * scale)), height = Math.max(1, Math.round(roi.height * scale));
+  const data = new Uint8Array(width * height);
+  for (let j = 0; j < height; j++) {
+    const v = Math.floor(y0 + (j + 0.5) / scale);
+    if (v < 0 || v >= mask.height) continue;
+    for (let i = 0; i < width; i++) {
+      const u = Math.floor(x0 + (i + 0.5) / scale);
+      if (u >= 0 && u < mask.width && mask.data[v * mask.width + u]! >= threshold) data[j * width + i] = 1;
+    }
   }
   return { data, width, height, x: x0, y: y0 };
 }
