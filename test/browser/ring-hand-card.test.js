@@ -143,6 +143,29 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
         assert(after.scale.source === 'card' && Math.abs(after.scale.factor - result.factor) < 1e-9, `the tracked hand uses the card's scale (${after.scale.source})`);
         assert(fit && /measured with the card/.test(fit.advice), `the ring's advice says the card measured it: ${fit?.advice}`);
       }
+      // Without autoConfirm the corner editor opens on the frozen frame: confirming its corners gives the same
+      // factor; cancelling rejects with aborted and keeps the measured scale.
+      const editorOpen = async () => {
+        for (let t = 0; t < 200; t++) {
+          const e = viewer.shadowRoot.querySelector('[part="card-editor"]');
+          if (e) return e;
+          await new Promise((r) => setTimeout(r, 50));
+        }
+        return null;
+      };
+      const manual = viewer.measureHandScale();
+      assert(await editorOpen(), 'the corner editor opens without autoConfirm');
+      const prompt = viewer.shadowRoot.querySelector('[part="card-prompt"]').textContent;
+      viewer.shadowRoot.querySelector('[part="card-confirm"]').click();
+      const confirmed = await manual;
+      assert(confirmed.adjusted === false && Math.abs(confirmed.factor / rows.at(-1).measured - 1) < 0.002, `confirmed corners give the detected factor (${confirmed.factor} against ${rows.at(-1).measured})`);
+      assert(/Card found/.test(prompt), `the editor says the card was found: ${prompt}`);
+      const cancelled = viewer.measureHandScale();
+      assert(await editorOpen(), 'the editor opens again');
+      viewer.shadowRoot.querySelector('[part="card-cancel"]').click();
+      const error = await cancelled.catch((e) => e);
+      assert(error?.code === 'aborted', `cancel rejects with aborted (${error?.code})`);
+      assert(Math.abs(viewer.handScale.factor - confirmed.factor) < 1e-12, 'a cancelled measurement keeps the scale');
       console.log(JSON.stringify(rows, null, 1));
       for (const r of rows) {
         const met = Math.abs(r.breadthErrMm) <= 0.5;
@@ -152,7 +175,7 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
       const next = await photoViewer();
       const read = waitForEvent(next, 'tryon-measurements-change', (e) => !!e.detail.handScale, 20000);
       next.src = poses.length ? (await renderWithCard(hand, poses[0], 3)).url : '';
-      assert((await read).detail.handScale.factor === rows.at(-1).measured || Math.abs((await read).detail.handScale.factor - rows.at(-1).measured) < 1e-4, 'a new viewer reads the stored hand scale');
+      assert(Math.abs((await read).detail.handScale.factor - viewer.handScale.factor) < 1e-12, 'a new viewer reads the stored hand scale');
       assert(next.handScale?.source === 'card', 'next.handScale');
       await next.clearHandScale();
       assert(next.handScale === null, 'cleared');
