@@ -103,12 +103,12 @@ describe('hat plugin (built in): real photos, real MediaPipe, real WebGL', funct
       console.log(`fedora ${name} (yaw ${yawDeg(viewer.frameState.face).toFixed(1)} deg): back of the hat ${back.count} px drawn with occluders, ${bareBack.count} without; ` +
         `over the face ${inFace} px with, ${bareInFace} without`);
       assert(bareInFace > 200, `without occluders the back of the hat shows over the face (${bareInFace} px)`);
-      // Frontal: 0.2-0.3 % (20-28 px of about 8150; the back 19700 px without occluders) on most runs, and
-      // 3.0 % (223 of 7515 px; the back 16429 px) on some, with the same code and case order, also when this
-      // case had a fresh viewer after the first case's: not state one viewer leaves to the next, but the
-      // photo's first track landing at another face scale now and then (the back 17 % smaller, the hat
-      // about 9 % smaller in the image: modelScale about 1.075 instead of 0.978, seen on this photo in
-      // hat-turns too). Issue 12 is open: guarded at 4 %, the target stays 2 %.
+      // Frontal: 0.2-0.3 % (20-28 px of about 8100; the back about 19500 px without occluders) in five runs,
+      // on the first case's viewer or on a fresh one after it; 3.0 % (223 of 7515 px; the back 16429 px) in
+      // one run on an earlier build, in which this photo's first track in hat-turns also landed at another
+      // face scale (modelScale 1.075 instead of 0.978). The back is 17 % smaller there, the hat about 9 %
+      // smaller in the image: the figure follows the first track's face scale, not state one viewer leaves
+      // to the next. Issue 12 is open: guarded at 4 %, the target stays 2 %.
       if (inFace > 0.02 * bareInFace) console.log(`fedora ${name}: NOT MET: ${(100 * inFace / bareInFace).toFixed(1)} % of the back shows over the face (target 2 %)`);
       assert(inFace <= 0.04 * bareInFace, `with them it is hidden there (${inFace} px of ${bareInFace})`);
       assert(back.count < bareBack.count, 'occluders hide part of the back in all');
