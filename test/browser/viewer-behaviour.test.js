@@ -2,6 +2,7 @@
 import '/dist/define.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert, assertEqual } from './helpers/assert.js';
+import { drawnOverEyes } from './helpers/pages.js';
 
 const FACE = '/assets/media/faces/face_frontal_earrings_facepaint_cc0.png';
 const NO_FACE = '/assets/media/hands/hand_thumb_up.jpg';
@@ -89,32 +90,9 @@ describe('<tryon-viewer>', function () {
         await waitForEvent(viewer, 'tryon-fit');
         // The stage draws on the next animation frame.
         await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-        const state = viewer.frameState;
-        const [a, b] = [state.face.landmarks[468], state.face.landmarks[473]];
-        // Where the eyes are on screen: object-fit contain, mirrored or not (image pixels -> CSS pixels).
-        const rect = viewer.getBoundingClientRect();
-        const { width: iw, height: ih } = state.imageSize;
-        const s = Math.min(rect.width / iw, rect.height / ih);
-        const toScreen = (p) => {
-          const x = (rect.width - iw * s) / 2 + p.x * s;
-          return { x: mirror === 'true' ? rect.width - x : x, y: (rect.height - ih * s) / 2 + p.y * s };
-        };
-        const eyes = { x: (toScreen(a).x + toScreen(b).x) / 2, y: (toScreen(a).y + toScreen(b).y) / 2 };
-        // Where the frame is drawn: the canvas is not flipped by CSS, so its pixels are screen pixels.
-        const canvas = viewer.shadowRoot.querySelector('canvas');
-        const ctx = document.createElement('canvas').getContext('2d');
-        ctx.canvas.width = canvas.width;
-        ctx.canvas.height = canvas.height;
-        ctx.drawImage(canvas, 0, 0);
-        const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
-        let sx = 0, sy = 0, n = 0;
-        for (let y = 0; y < canvas.height; y++) for (let x = 0; x < canvas.width; x++) {
-          if (data[(y * canvas.width + x) * 4 + 3] > 128) { sx += x; sy += y; n++; }
-        }
+        // Where the eyes are on screen (object-fit contain, mirrored or not) and where the frame is drawn.
+        const { n, centroid: drawn, eyes, eyeGap, off } = drawnOverEyes(viewer, { render: false, fit: 'contain', mirrored: mirror === 'true' });
         assert(n > 100, 'the frame is drawn');
-        const drawn = { x: (sx / n) * (rect.width / canvas.width), y: (sy / n) * (rect.height / canvas.height) };
-        const off = Math.hypot(drawn.x - eyes.x, drawn.y - eyes.y);
-        const eyeGap = Math.hypot(toScreen(a).x - toScreen(b).x, toScreen(a).y - toScreen(b).y);
         console.log(`mirror=${mirror}: frame centroid ${drawn.x.toFixed(1)},${drawn.y.toFixed(1)} vs eyes ${eyes.x.toFixed(1)},${eyes.y.toFixed(1)} (eye gap ${eyeGap.toFixed(1)} px)`);
         assert(off < eyeGap * 0.35, `frame centred on the eyes: ${off.toFixed(1)} px off`);
       } finally {

@@ -33,13 +33,14 @@ const LEFT_IRIS = 468;
 const RIGHT_IRIS = 473;
 
 /**
- * The glasses a page's viewer draws (object-fit cover, not mirrored), in the viewer's CSS pixels: how many
- * canvas pixels are drawn (alpha over 128) and what fraction of the canvas, the drawn width, the eyes' gap
- * (iris centres 468 and 473) and how far the drawn pixels' centroid is from the eyes' midpoint. `render`:
- * draw the stage now and read it in the same task (a WebGL canvas's buffer is not kept once composited);
- * false reads the canvas as it is.
+ * The glasses a page's viewer draws, in the viewer's CSS pixels: how many canvas pixels are drawn (alpha
+ * over 128) and what fraction of the canvas, the drawn width, their centroid, the eyes' midpoint and gap
+ * (iris centres 468 and 473) and how far the centroid is from the eyes. `fit`: the viewer's object-fit
+ * ('cover' or 'contain'); `mirrored`: the image shown mirrored (the canvas is not flipped by CSS, so its
+ * pixels are screen pixels). `render`: draw the stage now and read it in the same task (a WebGL canvas's
+ * buffer is not kept once composited); false reads the canvas as it is.
  */
-export function drawnOverEyes(viewer, { render = true } = {}) {
+export function drawnOverEyes(viewer, { render = true, fit = 'cover', mirrored = false } = {}) {
   if (render) viewer.stage.render();
   const canvas = viewer.shadowRoot.querySelector('canvas');
   const ctx = document.createElement('canvas').getContext('2d');
@@ -54,15 +55,18 @@ export function drawnOverEyes(viewer, { render = true } = {}) {
   const rect = viewer.getBoundingClientRect();
   const state = viewer.frameState;
   const { width: iw, height: ih } = state.imageSize;
-  const s = Math.max(rect.width / iw, rect.height / ih);
-  const toScreen = (p) => ({ x: (rect.width - iw * s) / 2 + p.x * s, y: (rect.height - ih * s) / 2 + p.y * s });
+  const s = (fit === 'contain' ? Math.min : Math.max)(rect.width / iw, rect.height / ih);
+  const toScreen = (p) => {
+    const x = (rect.width - iw * s) / 2 + p.x * s;
+    return { x: mirrored ? rect.width - x : x, y: (rect.height - ih * s) / 2 + p.y * s };
+  };
   const a = toScreen(state.face.landmarks[LEFT_IRIS]);
   const b = toScreen(state.face.landmarks[RIGHT_IRIS]);
   const eyes = { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
   const k = rect.width / canvas.width;
-  const drawn = n ? { x: (sx / n) * k, y: (sy / n) * (rect.height / canvas.height) } : null;
+  const centroid = n ? { x: (sx / n) * k, y: (sy / n) * (rect.height / canvas.height) } : null;
   return {
-    n, fraction: n / (canvas.width * canvas.height), width: n ? (maxX - minX + 1) * k : 0,
-    eyeGap: Math.hypot(a.x - b.x, a.y - b.y), off: drawn ? Math.hypot(drawn.x - eyes.x, drawn.y - eyes.y) : Infinity,
+    n, fraction: n / (canvas.width * canvas.height), width: n ? (maxX - minX + 1) * k : 0, centroid, eyes,
+    eyeGap: Math.hypot(a.x - b.x, a.y - b.y), off: centroid ? Math.hypot(centroid.x - eyes.x, centroid.y - eyes.y) : Infinity,
   };
 }
