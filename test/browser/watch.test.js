@@ -72,6 +72,16 @@ async function screenshot(img, name, state, v = viewer) {
 const project = (K, p) => ({ x: (K.fx * p.x) / p.z + K.cx, y: (K.fy * p.y) / p.z + K.cy });
 const handReady = (s) => s.hands.length > 0 && s.hands.every((h) => h.joints) && !!s.segmentation;
 
+/**
+ * The frame state of the still `show` waited for (every still frame tracked: nothing changes after it),
+ * with the hands' joints and the person mask in it.
+ */
+function trackedState(v = viewer) {
+  const s = v.frameState;
+  assert(s && handReady(s), `the still's tracked state has hands with joints and the mask (hands ${s?.hands.length ?? 0}, mask ${!!s?.segmentation})`);
+  return s;
+}
+
 /** The watch group's origin (the case's centre on the arm's axis) in the photo's pixels. */
 function watchCentrePx(v, K) {
   const g = v.stage.root.getObjectByName(`tryon-watch-${v.product.id}`);
@@ -104,7 +114,7 @@ describe('watch on real photos', function () {
   for (const label of LABELS) {
     it(`${label.photo}: the watch sits where the label says, across the arm, the strap drawn there`, async () => {
       const img = await show(HANDS + label.photo);
-      const state = await settle(viewer, { ready: handReady, timeoutMs: 120000 });
+      const state = trackedState();
       const K = state.intrinsics;
       await screenshot(img, label.photo.replace(/\.\w+$/, ''), state);
       const hand = state.hands.find((h) => h.handedness === label.hand) ?? state.hands[0];
@@ -134,7 +144,7 @@ describe('watch on real photos', function () {
   it('the face goes to the back of the wrist: hidden with the palm to the camera, drawn with the back', async () => {
     // The raised hand shows its inner wrist: the case, on the back of the wrist, is behind the arm.
     const img = await show(`${HANDS}hand_raised_inner_wrist_videoframe.jpg`);
-    const state = await settle(viewer, { ready: handReady, timeoutMs: 120000 });
+    const state = trackedState();
     const K = state.intrinsics;
     const group = viewer.stage.root.getObjectByName('tryon-watch-watch-test');
     const caseMesh = group.getObjectByName('case');
@@ -196,6 +206,9 @@ describe('watch on real photos', function () {
 
   it('without the segmentation model the watch is placed from the landmarks alone, with a warning', async () => {
     // /assets-no-segmentation/ is /assets/ without models/selfie_segmentation.tflite (web-test-runner.config.mjs).
+    // The last case: the file's viewer goes first (a live viewer renders on every display frame).
+    viewer?.remove();
+    viewer = null;
     const v = makeViewer('/assets-no-segmentation/');
     const warned = waitForEvent(v, 'tryon-warning', (e) => e.detail.code === 'tracker-unavailable', 180000);
     try {
