@@ -195,6 +195,13 @@ export class TryOnViewer extends ElementBase {
   /** Advanced: the three.js scene, camera and renderer, for integrators adding their own objects (mm, camera frame). */
   get stage(): Stage | null { return this.ctx.layout.stage; }
 
+  /**
+   * Draws the stage on the next display frame. A still photo is drawn only when its scene changes (and at
+   * least twice a second), not 60 times a second: a page that changes its own objects under `stage.root`
+   * on a photo calls this to show the change at once. The camera and videos are drawn every frame anyway.
+   */
+  requestRender(): void { this.session?.requestRender(); }
+
   // ---- lifecycle ----------------------------------------------------------------------------------
 
   connectedCallback(): void {

@@ -135,6 +135,7 @@ export class HeadOccluder {
       mesh.renderOrder = -1;
       this.group.add(mesh);
       this.ellipsoid.visible = false;
+      this.onChange?.();
     });
     this.headModel = load;
     // A failed load is not retried every frame: the ellipsoid stays for this session.
@@ -154,6 +155,9 @@ export class HeadOccluder {
     });
     return this.surface;
   }
+
+  /** Called when the occluder's shape changed on its own (the head model arrived): the scene is to be drawn again. */
+  onChange: (() => void) | null = null;
 
   /** Places the occluder on the tracked head (hidden without a face). */
   fit(face: { pose: Pose; modelScale: number } | null): void {

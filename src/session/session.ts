@@ -84,6 +84,11 @@ export interface SessionOptions {
 
 /** Fit events at most this often per item, milliseconds. */
 const FIT_EVENT_INTERVAL_MS = 250;
+/**
+ * Longest a still photo's picture goes undrawn, ms: a shopper's device would otherwise draw the same still
+ * 60 times a second; 2 a second is enough for what changes without telling the session.
+ */
+export const STILL_REDRAW_MS = 500;
 /** How far in front of the face (mm) a hand that covers it in the image is put, at least. */
 const HAND_IN_FRONT_MARGIN_MM = 25;
 /** Image distance (px) within which a hand counts as covering the face. */
@@ -102,6 +107,10 @@ export class Session {
   /** Trackers wanted outside items (the calibration flow asks for hands). */
   private extraNeeds: ResolvedNeeds = unionNeeds();
   private handCrops = false;
+  /** The scene changed since it was last drawn (a frame placed, a product or size changed, `requestRender`). */
+  private stale = true;
+  /** When the scene was last drawn (clock ms): a still photo is drawn again at least every STILL_REDRAW_MS. */
+  private drawnAt = -Infinity;
   private handOcclusion = true;
   private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
   private readonly lastFitAt = new Map<string, number>();
@@ -137,6 +146,7 @@ export class Session {
     this.loop = new FrameLoop(this.clock, (_now, elapsed) => this.tick(elapsed));
     // The head model downloads on the first fitted face (render/occluder.ts), so only for face items.
     this.headOccluder.modelUrl = () => hooks.headModelUrl?.() ?? null;
+    this.headOccluder.onChange = () => { this.stale = true; };
     scene.occluders.add(this.headOccluder.group);
     scene.occluders.add(this.handOccluder.group);
   }
@@ -180,6 +190,7 @@ export class Session {
 
   setSource(source: FrameSource | null): void {
     this.source = source;
+    this.stale = true;
     this.builder.reset();
     if (source) this.start();
   }
@@ -191,6 +202,7 @@ export class Session {
    */
   setHandOcclusion(on: boolean): void {
     this.handOcclusion = on;
+    this.stale = true;
     if (this.items.mounted.length) {
       this.trackers.ensure(this.needs()).catch((e: unknown) => this.hooks.onError(toTryOnError(e, 'asset-load-failed', 'Could not reconfigure the tracker')));
     }
@@ -315,6 +327,7 @@ export class Session {
   /** Unmounts one product, or all without an id. */
   unmount(productId?: string): void {
     this.items.unmount(productId);
+    this.stale = true;
     if (productId === undefined) this.lastFitAt.clear();
     else this.lastFitAt.delete(productId);
   }
@@ -350,8 +363,24 @@ export class Session {
         face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops, handImages: needs.handImages && needs.hands > 0,
       }, () => this.clock.now());
     }
-    if (this.items.step(elapsedSeconds) > 0) this.scene.root.updateMatrixWorld(true);
-    if (!this.borrowing) this.scene.render();
+    const stepped = this.items.step(elapsedSeconds) > 0;
+    if (stepped) this.scene.root.updateMatrixWorld(true);
+    if (this.borrowing) return;
+    // A still photo's picture changes only when its scene does: drawn then (and while items step, an earring
+    // swinging), else at most every STILL_REDRAW_MS, which picks up what finishes loading in the background
+    // (the head model, a texture) and objects a page changed under the stage without requestRender(). A
+    // camera or video is drawn every display frame.
+    const now = this.clock.now();
+    if (this.source?.kind !== 'image' || stepped || this.stale || now - this.drawnAt >= STILL_REDRAW_MS) {
+      this.scene.render();
+      this.stale = false;
+      this.drawnAt = now;
+    }
+  }
+
+  /** Draws the scene on the next display frame (after a page changed objects under the stage of a still photo). */
+  requestRender(): void {
+    this.stale = true;
   }
 
   /** Builds the frame state from a tracker result and updates the scene (public for tests and benchmarks). */
@@ -401,6 +430,7 @@ export class Session {
     });
     const reported = this.items.update(frame, fits);
     this.scene.root.updateMatrixWorld(true);
+    this.stale = true;
     return reported;
   }
 

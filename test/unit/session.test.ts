@@ -162,6 +162,9 @@ describe('Session under a fake clock', () => {
   beforeAll(() => {
     registerItemType('probe-face', probePlugin('probe-face', faceLog));
     registerItemType('probe-hand', probePlugin('probe-hand', handLog));
+    // A probe without step(): nothing moves between tracked frames (glasses, hats, rings, watches).
+    const still = probePlugin('probe-still', log());
+    registerItemType('probe-still', { ...still, async create(product, host) { const i = await still.create(product, host); delete (i as { step?: unknown }).step; return i; } });
   });
   beforeEach(() => {
     for (const l of [faceLog, handLog]) { l.frames.length = 0; l.steps.length = 0; l.hosts.length = 0; l.disposed = 0; }
@@ -308,6 +311,38 @@ describe('Session under a fake clock', () => {
     const after = tracker.asked.length;
     await run(clock, 4, 1000 / 60);
     expect(tracker.asked.slice(after).every((a) => a.handImages === false)).toBe(true);
+    session.dispose();
+  });
+
+  it('a still photo is drawn when its scene changes and twice a second, not every display frame; a video every frame', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    const { session, source: video } = makeSession(clock, tracker, ev);
+    await session.mount({ type: 'probe-still', id: 's' }, (p) => p);
+    let frames = 3;
+    const photo: FrameSource = { kind: 'image', size: () => ({ width: 640, height: 480 }), grab: () => (frames-- > 0 ? Promise.resolve({} as ImageBitmap) : null) };
+    session.setSource(photo);
+    await run(clock, 20, 1000 / 60);
+    expect(tracker.tracked).toBe(3);
+    // One second with nothing changing: drawn by the 500 ms heartbeat only (2, give or take a frame), not 60 times.
+    let before = renders.count;
+    await run(clock, 60, 1000 / 60);
+    expect(renders.count - before).toBeGreaterThanOrEqual(1);
+    expect(renders.count - before).toBeLessThanOrEqual(3);
+    // A change is drawn on the next display frame: a page's requestRender, a size change, an unmount.
+    for (const change of [() => session.requestRender(), () => session.setSize('two', 's'), () => session.unmount('s')]) {
+      await run(clock, 10, 1000 / 60);
+      before = renders.count;
+      await change();
+      await run(clock, 1, 1000 / 60);
+      expect(renders.count).toBe(before + 1);
+    }
+    // A video (or the camera) is drawn every display frame.
+    session.setSource(video);
+    before = renders.count;
+    await run(clock, 30, 1000 / 60);
+    expect(renders.count - before).toBe(30);
     session.dispose();
   });
 
