@@ -2,7 +2,7 @@
 // page tries it on a sample wrist photo through the page's own buttons (real MediaPipe hands and person
 // mask, real WebGL): the viewer shows a wrist photo, a `tryon-fit` arrives, the fit panel reads a wrist
 // circumference and a suggested size, and the size picker switches the strap. One product page, one photo
-// (the suite runs on 2 cores). Screenshot (the page's photo under the canvas): /tmp/shots/watch-demo-photo.png.
+// (the suite runs on 2 cores); its card step opens the viewer's hand-card editor. Screenshot (the page's photo under the canvas): /tmp/shots/watch-demo-photo.png.
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { page, until } from './helpers/pages.js';
@@ -90,6 +90,18 @@ describe('watch: the demo shop', function () {
     assert(after.measures.strapMin === 170 && after.measures.strapMax === 210, `the report is of L's strap: ${JSON.stringify(after.measures)}`);
     const strap = await until("the panel on L's strap", () => doc.getElementById('fit-frame').textContent === '170-210 mm' && /\bL strap\b/.test(doc.getElementById('fit-hint').textContent), 5000);
     assert(strap, 'the fit panel reads the L strap');
+
+    // The card step measures the hand on a watch page: its text says beside the fingers, and its button opens
+    // the viewer's corner editor (this photo has no card); cancelling keeps everything as it was.
+    assert(doc.getElementById('crumb-category').textContent === 'Watches', `the breadcrumb names the category (${doc.getElementById('crumb-category').textContent})`);
+    assert(/beside the fingers/.test(doc.getElementById('card-how').textContent), `the card step is the hand's: ${doc.getElementById('card-how').textContent}`);
+    doc.getElementById('measure-card').click();
+    const editor = await until("the viewer's corner editor", () => viewer.shadowRoot.querySelector('[part="card-editor"]'), 60000);
+    assert(editor, 'the corner editor opens');
+    viewer.shadowRoot.querySelector('[part="card-cancel"]').click();
+    const result = await until('the card result', () => /cancelled/.test(doc.getElementById('card-result').textContent) && doc.getElementById('card-result').textContent, 10000);
+    assert(result, 'the page says the card measurement was cancelled');
+    assert(viewer.handScale === null, 'no hand scale after a cancel');
     product.remove();
   });
 });
