@@ -8,7 +8,7 @@ import type { FaceState, FrameState, HandState } from '../core/frame-state.js';
 import { imagePointToView, imageToView, viewPointToImage } from '../math/projection.js';
 import type { Intrinsics, Vec2, Vec3 } from '../math/types.js';
 import type { FaceScale } from '../calibration/card-scale.js';
-import type { CardDetectResult, Rect } from '../calibration/card-detect.js';
+import type { CardDetection, CardDetectOptions, CardDetectResult, Rect } from '../calibration/card-detect.js';
 import type { HandCardScale } from '../calibration/hand-card-scale.js';
 import type { CardFlowHost, CardFrameMeasurement, CardScaleOptions, CardScaleResult, HandScaleResult } from './card-flow.js';
 import { formatLength, formatMessage, RELABEL_EVENT, textsFor, type ElementTexts, type MessageKey } from './messages.js';
@@ -37,6 +37,38 @@ interface ReasonMessage {
   irisMm?: number;
 }
 
+/** `detectCard`, a detector failure (other than opencv not loading) turned into a miss with its reason. */
+async function detect(image: ImageData, options: CardDetectOptions): Promise<CardDetectResult> {
+  const { detectCard } = await import('../calibration/card-detect.js');
+  try {
+    return await detectCard(image, options);
+  } catch (error) {
+    if (error instanceof TryOnError && error.code === 'asset-load-failed') throw error;
+    return { corners: null, confidence: 0 as const, reason: String((error as Error).message ?? error) };
+  }
+}
+
+/** A found card the detector is not sure of: why, as a message key (edges faint or the outline not card-shaped). */
+function unsureDetection(detection: CardDetection, minConfidence = 0.8): MessageKey | null {
+  if (detection.confidence >= minConfidence) return null;
+  return detection.edgeSupport < 0.9 || detection.edgeResidualPx > 0.3 ? 'card.reason.faint' : 'card.reason.shape';
+}
+
+/**
+ * The corners to measure with: the detected (or guessed) ones as they are when `autoConfirm` and beyond
+ * doubt, else as the shopper leaves them in the editor. Resolves whether a corner was moved.
+ */
+function confirmCorners(
+  host: CardFlowHost, image: ImageData,
+  first: { status: 'measured' | 'doubtful' | 'not-found'; reason?: string; reasonMessage?: ReasonMessage; detection: CardDetectResult; corners: Vec2[] },
+  options: CardScaleOptions,
+): Promise<boolean> {
+  // autoConfirm skips the editor only for a measurement beyond doubt; in doubt the shopper checks the corners.
+  if (options.autoConfirm && first.status === 'measured') return Promise.resolve(false);
+  const note = first.status === 'measured' ? undefined : { text: first.reason, message: first.reasonMessage };
+  return editCorners(host, image, first.corners, first.detection.corners ? first.detection.confidence : 0, note, first.status === 'doubtful', options.signal);
+}
+
 /** `measureCardOnFrame` with the reason as a message too, for the editor to show in the viewer's language. */
 async function measureFrame(
   image: ImageData,
@@ -44,19 +76,13 @@ async function measureFrame(
   K: Intrinsics,
   options: { openCVUrl: string; minConfidence?: number; debug?: (message: string) => void },
 ): Promise<CardFrameMeasurement & { reasonMessage?: ReasonMessage }> {
-  const [{ detectCard, foreheadRegion, cardPriorFromFace }, { cardPoseFromCorners, faceScaleFromCard }] = await Promise.all([
+  const [{ foreheadRegion, cardPriorFromFace }, { cardPoseFromCorners, faceScaleFromCard }] = await Promise.all([
     import('../calibration/card-detect.js'),
     import('../calibration/card-scale.js'),
   ]);
   const landmarks = face.landmarks;
   const region = foreheadRegion(landmarks, image.width, image.height);
-  let detection: CardDetectResult;
-  try {
-    detection = await detectCard(image, { openCVUrl: options.openCVUrl, intrinsics: K, region, expected: cardPriorFromFace(face), debug: options.debug });
-  } catch (error) {
-    if (error instanceof TryOnError && error.code === 'asset-load-failed') throw error;
-    detection = { corners: null, confidence: 0 as const, reason: String((error as Error).message ?? error) };
-  }
+  const detection = await detect(image, { openCVUrl: options.openCVUrl, intrinsics: K, region, expected: cardPriorFromFace(face), debug: options.debug });
   if (!detection.corners) {
     return {
       status: 'not-found',
@@ -86,11 +112,10 @@ async function measureFrame(
     reasonMessage = { key };
     return formatMessage('en', key);
   };
+  const unsure = unsureDetection(detection, options.minConfidence);
   if (!scale) reason = own('card.reason.no-pose');
   else if (detection.faceConsistent === false) reason = detection.doubt ?? own('card.reason.not-on-face');
-  else if (detection.confidence < (options.minConfidence ?? 0.8)) {
-    reason = own(detection.edgeSupport < 0.9 || detection.edgeResidualPx > 0.3 ? 'card.reason.faint' : 'card.reason.shape');
-  }
+  else if (unsure) reason = own(unsure);
   else if (!scale.plausible) {
     const iris = scale.irisDiameterMm;
     reason = formatMessage('en', 'card.reason.iris', { iris: formatLength('en', iris, 'mm', { fixed: true }) });
@@ -113,12 +138,7 @@ export async function runCardFlow(host: CardFlowHost, shot: { image: ImageData; 
   const first = await measureFrame(image, face, K, { openCVUrl: host.openCVUrl, minConfidence: options.autoConfirmConfidence ?? 0.8 });
   const corners = first.corners;
   const detected = first.detection.corners !== null;
-  let adjusted = false;
-  // autoConfirm skips the editor only for a measurement beyond doubt; in doubt the shopper checks the corners.
-  if (!(options.autoConfirm && first.status === 'measured')) {
-    const note = first.status === 'measured' ? undefined : { text: first.reason, message: first.reasonMessage };
-    adjusted = await editCorners(host, image, corners, detected ? first.detection.confidence : 0, note, first.status === 'doubtful', options.signal);
-  }
+  const adjusted = await confirmCorners(host, image, first, options);
   const { cardPoseFromCorners, faceScaleFromCard } = await import('../calibration/card-scale.js');
   const scale = !adjusted && first.scale ? first.scale : faceScaleFromCard(cardPoseFromCorners(corners, K), K, irisOf(face.landmarks));
   if (!scale.plausible) {
@@ -178,23 +198,13 @@ interface HandFrameMeasurement {
 
 /** Detects the card beside the tracked hand on one frozen frame and measures the hand's scale from it. */
 async function measureHandFrame(image: ImageData, hand: TrackedHand, K: Intrinsics, options: { openCVUrl: string; minConfidence?: number }): Promise<HandFrameMeasurement> {
-  const [{ detectCard }, { cardPoseFromCorners }, { handScaleFromCard, MAX_CARD_PALM_ANGLE_DEG }] = await Promise.all([
-    import('../calibration/card-detect.js'),
-    import('../calibration/card-scale.js'),
-    import('../calibration/hand-card-scale.js'),
-  ]);
+  const { MAX_CARD_PALM_ANGLE_DEG } = await import('../calibration/hand-card-scale.js');
   const region = besideHandRegion(hand.landmarks, image.width, image.height);
   const knuckles = [5, 9, 13, 17].map((i) => hand.joints[i]!.z);
   const normal = palmNormal(hand.joints);
   // The card lies at the knuckles' depth for the true hand size, which may be 0.6-1.45 of the factor in force.
   const expected = { depthMm: knuckles.reduce((a, z) => a + z, 0) / knuckles.length, normal, depthRatio: 1.6, maxTiltDeg: MAX_CARD_PALM_ANGLE_DEG };
-  let detection: CardDetectResult;
-  try {
-    detection = await detectCard(image, { openCVUrl: options.openCVUrl, intrinsics: K, region, expected });
-  } catch (error) {
-    if (error instanceof TryOnError && error.code === 'asset-load-failed') throw error;
-    detection = { corners: null, confidence: 0 as const, reason: String((error as Error).message ?? error) };
-  }
+  const detection = await detect(image, { openCVUrl: options.openCVUrl, intrinsics: K, region, expected });
   if (!detection.corners) {
     // A card-sized box beside the index finger for the shopper to drag: the knuckles' spread, beyond the hand.
     const a = hand.landmarks[5]!, b = hand.landmarks[17]!;
@@ -206,28 +216,26 @@ async function measureHandFrame(image: ImageData, hand: TrackedHand, K: Intrinsi
     };
   }
   const corners = detection.corners.map((p) => ({ ...p })) as [Vec2, Vec2, Vec2, Vec2];
-  const scale = handScaleAt(corners, hand, normal, K, cardPoseFromCorners, handScaleFromCard);
+  const scale = await handScaleAt(corners, hand, K);
   let reasonMessage: ReasonMessage | undefined;
   const own = (key: MessageKey) => {
     reasonMessage = { key };
     return formatMessage('en', key);
   };
   let reason: string | undefined;
+  const unsure = unsureDetection(detection, options.minConfidence);
   if (!scale) reason = own('card.reason.no-pose');
   else if (detection.faceConsistent === false) reason = own('card.reason.not-by-hand');
-  else if (detection.confidence < (options.minConfidence ?? 0.8)) {
-    reason = own(detection.edgeSupport < 0.9 || detection.edgeResidualPx > 0.3 ? 'card.reason.faint' : 'card.reason.shape');
-  } else if (!scale.plausible) reason = own(scale.cardPalmAngleDeg > MAX_CARD_PALM_ANGLE_DEG ? 'card.reason.hand-tilt' : 'card.reason.hand-size');
+  else if (unsure) reason = own(unsure);
+  else if (!scale.plausible) reason = own(scale.cardPalmAngleDeg > MAX_CARD_PALM_ANGLE_DEG ? 'card.reason.hand-tilt' : 'card.reason.hand-size');
   return { status: reason ? 'doubtful' : 'measured', reason, ...(reasonMessage ? { reasonMessage } : {}), detection, corners, scale };
 }
 
 /** The hand's scale from four corners, or null when the card's pose or the knuckles' rays do not solve. */
-function handScaleAt(
-  corners: Vec2[], hand: TrackedHand, normal: Vec3, K: Intrinsics,
-  pose: typeof import('../calibration/card-scale.js').cardPoseFromCorners, scaleFrom: typeof import('../calibration/hand-card-scale.js').handScaleFromCard,
-): HandCardScale | null {
+async function handScaleAt(corners: Vec2[], hand: TrackedHand, K: Intrinsics): Promise<HandCardScale | null> {
+  const [{ cardPoseFromCorners }, { handScaleFromCard }] = await Promise.all([import('../calibration/card-scale.js'), import('../calibration/hand-card-scale.js')]);
   try {
-    return scaleFrom(pose(corners, K), { joints: hand.joints, landmarks: hand.landmarks, factorInForce: hand.scale.factor, palmNormal: normal }, K);
+    return handScaleFromCard(cardPoseFromCorners(corners, K), { joints: hand.joints, landmarks: hand.landmarks, factorInForce: hand.scale.factor, palmNormal: palmNormal(hand.joints) }, K);
   } catch {
     return null;
   }
@@ -244,13 +252,8 @@ export async function runHandCardFlow(host: CardFlowHost, shot: { image: ImageDa
   const first = await measureHandFrame(image, hand, K, { openCVUrl: host.openCVUrl, minConfidence: options.autoConfirmConfidence ?? 0.8 });
   const corners = first.corners;
   const detected = first.detection.corners !== null;
-  let adjusted = false;
-  if (!(options.autoConfirm && first.status === 'measured')) {
-    const note = first.status === 'measured' ? undefined : { text: first.reason, message: first.reasonMessage };
-    adjusted = await editCorners(host, image, corners, detected ? first.detection.confidence : 0, note, first.status === 'doubtful', options.signal);
-  }
-  const [{ cardPoseFromCorners }, { handScaleFromCard }] = await Promise.all([import('../calibration/card-scale.js'), import('../calibration/hand-card-scale.js')]);
-  const scale = !adjusted && first.scale ? first.scale : handScaleAt(corners, hand, palmNormal(hand.joints), K, cardPoseFromCorners, handScaleFromCard);
+  const adjusted = await confirmCorners(host, image, first, options);
+  const scale = !adjusted && first.scale ? first.scale : await handScaleAt(corners, hand, K);
   if (!scale) throw new TryOnError('scale-failed', 'These corners do not give a card pose: measure again and place the four corners on the card\'s outer corners.');
   if (!scale.plausible) throw new TryOnError('scale-failed', `The card cannot be used: ${scale.doubt}. Measure again.`);
   return {
