@@ -5,6 +5,7 @@ import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { gzipSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
 
 export const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '..');
@@ -21,6 +22,29 @@ export function chunks(entry, seen = new Set()) {
   const text = readFileSync(join(REPO, 'dist', entry), 'utf8');
   for (const m of text.matchAll(/(?:from\s*|import\s*\(\s*)['"]\.\/([^'"]+\.js)['"]/g)) chunks(m[1], seen);
   return seen;
+}
+
+/**
+ * The download a dist entry adds when first used: gzip -9 bytes of each chunk it pulls in that the plugin
+ * entry does not (an item's own code). Empty when dist/<entry> is missing (run `npx rollup -c`).
+ */
+export function ownChunksGzip(entry) {
+  if (!existsSync(join(REPO, 'dist', entry))) return [];
+  const shared = chunks('plugin.js');
+  return [...chunks(entry)].filter((c) => !shared.has(c)).map((chunk) => ({ chunk, bytes: gzipSync(readFileSync(join(REPO, 'dist', chunk)), { level: 9 }).length }));
+}
+
+/** Median and p95 ms of `runs` calls of `fn` after `warmup` untimed ones (the Node benches' timer). */
+export function timeRuns(fn, runs, warmup = 20) {
+  for (let i = 0; i < warmup; i++) fn();
+  const ms = [];
+  for (let i = 0; i < runs; i++) {
+    const t0 = process.hrtime.bigint();
+    fn();
+    ms.push(Number(process.hrtime.bigint() - t0) / 1e6);
+  }
+  ms.sort((a, b) => a - b);
+  return { median: ms[Math.floor(ms.length / 2)], p95: ms[Math.min(ms.length - 1, Math.floor(0.95 * ms.length))] };
 }
 
 /** Starts scripts/serve.mjs on a free port; resolves { origin, close }. */

@@ -13,11 +13,10 @@
 // Download: gzip -9 of dist/ring.js and the chunks it imports that the plugin entry does not (run
 // `npx rollup -c` first).
 import { build } from 'esbuild';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
-import { gzipSync } from 'node:zlib';
+import { mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
-import { chunks } from './bench-browser.mjs';
+import { ownChunksGzip, timeRuns } from './bench-browser.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -35,17 +34,7 @@ const bundle = async (entry, name) => {
 const ringPlugin = await bundle('src/items/ring/index.ts', 'ring');
 const { grayHandCrop } = await bundle('src/tracking/hand-crop.ts', 'hand-crop');
 
-function time(fn, runs) {
-  for (let i = 0; i < WARMUP; i++) fn();
-  const ms = [];
-  for (let i = 0; i < runs; i++) {
-    const t0 = performance.now();
-    fn();
-    ms.push(performance.now() - t0);
-  }
-  ms.sort((a, b) => a - b);
-  return { median: ms[Math.floor(ms.length / 2)], p95: ms[Math.min(ms.length - 1, Math.floor(ms.length * 0.95))] };
-}
+const time = (fn, runs) => timeRuns(fn, runs, WARMUP);
 const f = (x) => x.toFixed(3);
 
 // ------------------------------------------------------------------------------------------- the hand
@@ -114,11 +103,9 @@ console.log(`    worker: grayHandCrop at 640 px ${f(cropT.median)} / ${f(cropT.p
 console.log(`    main thread: measureFinger ${f(measureT.median)} / ${f(measureT.p95)} ms; the ring's whole update (placement, measurement, advice, matrices) ${f(updateT.median)} / ${f(updateT.p95)} ms`);
 console.log(`    breadth ${m ? `${m.breadth.toFixed(2)} mm on ${m.px.sections} sections against ${RING_MM} drawn (${(m.breadth - RING_MM >= 0 ? '+' : '') + (m.breadth - RING_MM).toFixed(2)} mm)` : 'NOT MEASURED'}; fit ${update?.fit ? `${update.fit.fit}, recommends ${update.fit.recommendedSize}` : 'none'}`);
 
-if (existsSync(join(root, 'dist/ring.js'))) {
-  const shared = chunks('plugin.js');
-  const own = [...chunks('ring.js')].filter((c) => !shared.has(c));
-  const gz = own.map((c) => gzipSync(readFileSync(join(root, 'dist', c)), { level: 9 }).length);
-  console.log(`  download when a ring is first mounted: ${(gz.reduce((a, b) => a + b, 0) / 1024).toFixed(2)} KiB gzip (${own.map((c, i) => `${c} ${(gz[i] / 1024).toFixed(2)}`).join(', ')}), beyond the plugin entry's chunks`);
+const own = ownChunksGzip('ring.js');
+if (own.length) {
+  console.log(`  download when a ring is first mounted: ${(own.reduce((a, c) => a + c.bytes, 0) / 1024).toFixed(2)} KiB gzip (${own.map((c) => `${c.chunk} ${(c.bytes / 1024).toFixed(2)}`).join(', ')}), beyond the plugin entry's chunks`);
 } else {
   console.log('  download: dist/ring.js missing (run `npx rollup -c`)');
 }

@@ -19,11 +19,10 @@
 // the worker: its ms per frame are bench-trackers' (face + hands + segmentation). Download: gzip -9 of
 // dist/watch.js and the chunks it imports that the plugin entry does not (run `npx rollup -c` first).
 import { build } from 'esbuild';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
-import { gzipSync } from 'node:zlib';
+import { mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
-import { chunks } from './bench-browser.mjs';
+import { ownChunksGzip, timeRuns } from './bench-browser.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -130,17 +129,7 @@ function referenceZhangSuen(src, w, h) {
 }
 
 // ------------------------------------------------------------------------------------------- timing
-function time(fn, runs, warmup = WARMUP) {
-  for (let i = 0; i < warmup; i++) fn();
-  const ms = [];
-  for (let i = 0; i < runs; i++) {
-    const t0 = process.hrtime.bigint();
-    fn();
-    ms.push(Number(process.hrtime.bigint() - t0) / 1e6);
-  }
-  ms.sort((a, b) => a - b);
-  return { median: ms[Math.floor(ms.length / 2)], p95: ms[Math.min(ms.length - 1, Math.floor(0.95 * ms.length))] };
-}
+const time = (fn, runs, warmup = WARMUP) => timeRuns(fn, runs, warmup);
 const f = (x) => x.toFixed(3).padStart(8);
 const count = (a) => a.reduce((s, v) => s + v, 0);
 
@@ -198,11 +187,9 @@ const update = time(() => instance.update({ ...frame, time: frame.time++ }), RUN
 console.log(`  watch per frame (main thread, a 640 x 480 mask): readSkeleton ${f(pipeline.median).trim()} / ${f(pipeline.p95).trim()} ms; the item's update (placement, wrist median, advice, matrices) ${f(update.median).trim()} / ${f(update.p95).trim()} ms`);
 console.log(`       try-on point ${reading ? `${reading.placement.distance.toFixed(1)} mm up the arm, width ${reading.widthPx?.toFixed(1)} px` : 'NOT FOUND'}; the segmentation itself: bench-trackers (worker)`);
 
-if (existsSync(join(root, 'dist/watch.js'))) {
-  const shared = chunks('plugin.js');
-  const own = [...chunks('watch.js')].filter((c) => !shared.has(c));
-  const gz = own.map((c) => gzipSync(readFileSync(join(root, 'dist', c)), { level: 9 }).length);
-  console.log(`  download when a watch is first mounted: ${(gz.reduce((a, b) => a + b, 0) / 1024).toFixed(2)} KiB gzip (${own.map((c, i) => `${c} ${(gz[i] / 1024).toFixed(2)}`).join(', ')}), beyond the plugin entry's chunks`);
+const own = ownChunksGzip('watch.js');
+if (own.length) {
+  console.log(`  download when a watch is first mounted: ${(own.reduce((a, c) => a + c.bytes, 0) / 1024).toFixed(2)} KiB gzip (${own.map((c) => `${c.chunk} ${(c.bytes / 1024).toFixed(2)}`).join(', ')}), beyond the plugin entry's chunks`);
 } else {
   console.log('  download: dist/watch.js missing (run `npx rollup -c`)');
 }
