@@ -9,23 +9,14 @@ import { cardPoseFromCorners, ID1_CARD_MM } from '../../src/calibration/card-sca
 import { handScaleFromCard, HAND_FACTOR_RANGE } from '../../src/calibration/hand-card-scale.js';
 import type { Vec3 } from '../../src/math/types.js';
 import { K_720, axisAngleMatrix, imageOf, rng } from '../synthetic/hand-synthetic.js';
-
-// A right hand, palm to the camera, in its own frame (mm; x across the palm, y towards the fingers' base at
-// negative y, z out of the palm): the ring test's hand.
-const HAND_MM: [number, number, number][] = [
-  [0, 60, 0], [25, 45, -5], [40, 25, -8], [50, 5, -10], [58, -12, -10],
-  [27, -25, 0], [30, -65, 0], [32, -88, 0], [33, -108, 0],
-  [8, -30, 0], [9, -75, 0], [10, -100, 0], [11, -122, 0],
-  [-11, -27, 0], [-14, -68, 0], [-16, -92, 0], [-17, -110, 0],
-  [-29, -18, 0], [-34, -50, 0], [-37, -68, 0], [-39, -84, 0],
-];
+import { WRITTEN_HAND_MM } from '../synthetic/written-hand.js';
 
 const mul = (R: number[], p: Vec3): Vec3 => ({ x: R[0]! * p.x + R[1]! * p.y + R[2]! * p.z, y: R[3]! * p.x + R[4]! * p.y + R[5]! * p.z, z: R[6]! * p.x + R[7]! * p.y + R[8]! * p.z });
 const add = (a: Vec3, b: Vec3): Vec3 => ({ x: a.x + b.x, y: a.y + b.y, z: a.z + b.z });
 
 /** The hand and a card beside its index finger (in the palm's plane, offset `offsetMm` along the palm normal), posed by R and t. */
 function scene(R: number[], t: Vec3, sizeFactor: number, offsetMm = 0) {
-  const joints = HAND_MM.map(([x, y, z]) => add(mul(R, { x: x * sizeFactor, y: y * sizeFactor, z: z * sizeFactor }), t));
+  const joints = WRITTEN_HAND_MM.map(([x, y, z]) => add(mul(R, { x: x * sizeFactor, y: y * sizeFactor, z: z * sizeFactor }), t));
   // The card's centre 40 mm beyond the index finger's side, level with the knuckles, long side along the fingers.
   const c = { x: (27 + 20) * sizeFactor + 45, y: -55 * sizeFactor, z: offsetMm };
   const hw = ID1_CARD_MM.height / 2, hl = ID1_CARD_MM.width / 2;

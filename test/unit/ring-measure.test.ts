@@ -11,6 +11,7 @@ import { validateRing } from '../../src/items/ring/spec.js';
 import type { HandState } from '../../src/core/frame-state.js';
 import type { GrayImage, Vec2, Vec3 } from '../../src/math/types.js';
 import { K_720, imageOf, rng } from '../synthetic/hand-synthetic.js';
+import { WRITTEN_HAND_MM } from '../synthetic/written-hand.js';
 
 function erf(x: number): number {
   // Abramowitz-Stegun 7.1.26 (|error| < 1.5e-7).
@@ -103,14 +104,8 @@ describe('measureBreadth', () => {
 });
 
 describe('measureFinger on a synthetic hand with a known finger (card scale)', () => {
-  // Right hand, palm to the camera, 400 mm away, written out (camera mm).
-  const base: [number, number, number][] = [
-    [0, 60, 0], [25, 45, -5], [40, 25, -8], [50, 5, -10], [58, -12, -10],
-    [27, -25, 0], [30, -65, 0], [32, -88, 0], [33, -108, 0],
-    [8, -30, 0], [9, -75, 0], [10, -100, 0], [11, -122, 0],
-    [-11, -27, 0], [-14, -68, 0], [-16, -92, 0], [-17, -110, 0],
-    [-29, -18, 0], [-34, -50, 0], [-37, -68, 0], [-39, -84, 0],
-  ];
+  // Right hand, palm to the camera (its own frame, mm), placed 400 mm away below.
+  const base = WRITTEN_HAND_MM;
   // Spread sideways (x 1.25) so that neighbouring fingers leave a gap at the ring finger's base, as a spread hand does.
   const joints: Vec3[] = base.map(([x, y, z]) => ({ x: x * 1.25 - 10, y: y * 0.9, z: z + 400 }));
   const landmarks = imageOf(K_720, joints);
