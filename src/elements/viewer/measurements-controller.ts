@@ -8,7 +8,7 @@
  */
 import { TryOnError, toTryOnError } from '../../core/errors.js';
 import type { HandScaleInfo, ShopperMeasurements } from '../../core/frame-state.js';
-import { MEASUREMENT_RANGES, type StoredHandScale, type StoredMeasurements } from '../../storage/index.js';
+import { MEASUREMENT_RANGES, SHOPPER_KEY, type StoredHandScale, type StoredMeasurements } from '../../storage/index.js';
 import type { ViewerContext } from './controller.js';
 
 /** `viewer.setMeasurements()`'s argument: mm per measure; null clears it, left out keeps it. */
@@ -30,8 +30,9 @@ export class MeasurementsController {
   private current: ShopperMeasurements = {};
   private hand: HandScaleInfo | null = null;
   private loading: Promise<void> | null = null;
-  /** Set once the page changed them: a slower read from storage then does not overwrite them. */
+  /** Set once the page changed them (the tape measurements, the hand scale): a slower read from storage then does not overwrite them. */
   private changedHere = false;
+  private handChangedHere = false;
 
   constructor(private readonly ctx: ViewerContext) {}
 
@@ -49,11 +50,13 @@ export class MeasurementsController {
   hostConnected(): Promise<void> {
     this.loading ??= (async () => {
       try {
-        const store = this.ctx.calibration.profileStore();
-        const [stored, hand] = await Promise.all([store.getMeasurements(), store.getHandScale()]);
-        if (this.changedHere || (!stored && !hand)) return;
-        this.current = fromStored(stored);
-        this.hand = hand ? toInfo(hand) : null;
+        // One read of the shopper's record: the tape measurements and the hand scale live in it together.
+        const record = await this.ctx.calibration.profileStore().get(SHOPPER_KEY);
+        const stored = record?.measurements ?? null, hand = record?.handScale ?? null;
+        const tape = !this.changedHere && stored, card = !this.handChangedHere && hand;
+        if (!tape && !card) return;
+        if (tape) this.current = fromStored(stored);
+        if (card) this.hand = toInfo(card);
         this.changed(true);
       } catch (error) {
         this.ctx.emitError(toTryOnError(error, 'storage-failed', 'Could not read the stored measurements'));
@@ -65,6 +68,7 @@ export class MeasurementsController {
   hostDisconnected(): void {
     this.loading = null;
     this.changedHere = false;
+    this.handChangedHere = false;
   }
 
   /** The storage attribute changed: read from the new backend. */
@@ -131,7 +135,7 @@ export class MeasurementsController {
         this.ctx.emitError(toTryOnError(error, 'storage-failed', 'Could not store the hand size on this device; it applies until the page closes'));
       }
     }
-    this.changedHere = true;
+    this.handChangedHere = true;
     this.hand = scale ? { source: 'card', factor: scale.factor, expectedError: scale.expectedError } : null;
     this.changed(saved);
   }
