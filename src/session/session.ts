@@ -101,6 +101,9 @@ export class Session {
   private readonly loop: FrameLoop;
   private readonly clock: FrameClock;
   private source: FrameSource | null = null;
+  /** Counts setSource calls; the frame in flight was grabbed under `sentGeneration` (one frame is in flight at a time). */
+  private sourceGeneration = 0;
+  private sentGeneration = -1;
   private readonly headOccluder = createHeadOccluder();
   private readonly handOccluder = new HandOccluder();
   private trackingState: TrackingState = 'idle';
@@ -130,7 +133,9 @@ export class Session {
   ) {
     this.clock = options.clock ?? animationFrameClock;
     this.builder = new FrameBuilder(options.gate ?? {});
-    this.trackers = new TrackerHost(trackerOptions, (r) => this.process(r), (e) => hooks.onError(e), options.trackerFactory);
+    // A frame grabbed from a source that has since been replaced is not the shown source's: its result would
+    // enter the new source's scale median and pose history (and which frame was in flight depends on timing).
+    this.trackers = new TrackerHost(trackerOptions, (r) => { if (this.sentGeneration === this.sourceGeneration) this.process(r); }, (e) => hooks.onError(e), options.trackerFactory);
     this.trackers.onUnavailable = (kind, error) => hooks.onTrackerUnavailable?.(kind, error);
     this.items = new ItemSlots({
       root: scene.root,
@@ -190,6 +195,7 @@ export class Session {
 
   setSource(source: FrameSource | null): void {
     this.source = source;
+    this.sourceGeneration++;
     this.stale = true;
     this.builder.reset();
     if (source) this.start();
@@ -359,9 +365,11 @@ export class Session {
     const needs = this.needs();
     if (this.source && anyNeeds(needs)) {
       const source = this.source;
-      this.trackers.send(() => source.grab(), {
+      const sent = this.trackers.send(() => source.grab(), {
         face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops, handImages: needs.handImages && needs.hands > 0,
+        still: source.kind === 'image',
       }, () => this.clock.now());
+      if (sent) this.sentGeneration = this.sourceGeneration;
     }
     const stepped = this.items.step(elapsedSeconds) > 0;
     if (stepped) this.scene.root.updateMatrixWorld(true);

@@ -46,7 +46,7 @@ export const anyNeeds = (n: ResolvedNeeds): boolean => n.face || n.hands > 0 || 
 /** What the session asks of the tracker, so tests can drive a session with a fake one. */
 export interface Tracker {
   configure(tasks: TrackerTasks): Promise<void>;
-  track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean }): Promise<TrackerResult>;
+  track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean; still?: boolean }): Promise<TrackerResult>;
   dispose(): void;
 }
 
@@ -127,7 +127,7 @@ export class TrackerHost {
    * Sends a frame when none is in flight: `grab` is called only then (a still image's source hands out its
    * bitmap again). Returns whether a frame was sent.
    */
-  send(grab: () => Promise<ImageBitmap> | null, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean }, now: () => number): boolean {
+  send(grab: () => Promise<ImageBitmap> | null, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean; still?: boolean }, now: () => number): boolean {
     const tracker = this.tracker;
     if (!tracker || this.inFlight) return false;
     const grabbed = grab();

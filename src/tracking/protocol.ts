@@ -53,7 +53,21 @@ export interface TrackerFrame {
   handImages?: boolean;
   /** Fit each face's horizontal iris edges on the image (the iris scale's ruler); on unless false. */
   irisEdges?: boolean;
+  /**
+   * A frame of a still photo. MediaPipe's VIDEO mode smooths landmarks over time, so the wall-clock times
+   * at which a photo's frames happen to be tracked would change its landmarks (a machine under load gave
+   * the same render's frame width 17 % off in one run and 7 % off in the next): still frames are given
+   * STILL_FRAME_MS apart instead, and a photo gives the same landmarks every time.
+   */
+  still?: boolean;
 }
+
+/**
+ * The worker's clock step between the tracked frames of a still photo, ms: long enough for MediaPipe's
+ * smoothing to settle within the still's frames (at 33 ms apart its lag kept one portrait's landmarks
+ * short of where they settle: the face read 150 mm wide instead of 137).
+ */
+export const STILL_FRAME_MS = 500;
 
 export interface TrackedFace {
   /** x, y in source pixels, z in MediaPipe's relative units; 478 x 3 values. */

@@ -20,6 +20,8 @@ export interface TrackRequest {
   handCrops?: boolean;
   /** A finer grey crop of each hand, tracked as it is (items that read the hand's pixels). */
   handImages?: boolean;
+  /** A frame of a still photo: tracked on the worker's fixed still clock, so a photo gives the same result every time. */
+  still?: boolean;
 }
 
 function sameTasks(a: TaskConfig, b: TaskConfig): boolean {
@@ -220,7 +222,7 @@ export class TrackerClient {
       worker.postMessage({
         type: 'frame', id, timestamp, bitmap,
         face: what.face, hands: what.hands, segmentation: what.segmentation ?? false, pose: what.pose ?? false,
-        handCrops: what.handCrops ?? false, handImages: what.handImages ?? false,
+        handCrops: what.handCrops ?? false, handImages: what.handImages ?? false, still: what.still ?? false,
       }, [bitmap]);
     });
   }

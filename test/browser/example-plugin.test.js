@@ -128,7 +128,9 @@ describe('example plugin: a third-party headband registered with registerItemTyp
         const done = waitForEvent(viewer, 'tryon-photo-tracked', () => true, 60000);
         await viewer.setSize(id);
         await done;
-        widths[id] = { px: drawnWidth(drawn(render(viewer))), scale: viewer.frameState.face.modelScale };
+        // The size's breadth is read without the occluders: with them, the head model hides the band's sides
+        // wherever it is wider than the band, which is a matter of this face's head, not of the size.
+        widths[id] = { px: drawnWidth(drawn(render(viewer, { occluders: false }))), scale: viewer.frameState.face.modelScale };
         await screenshot(viewer, img, `frontal-${id}`);
       }
       await screenshot(viewer, img, 'frontal-m-no-occluders', { occluders: false });

@@ -62,7 +62,7 @@ class FakeTracker implements Tracker {
   tracked = 0;
   hands = 0;
   /** What each frame asked of the tracker. */
-  asked: { handImages?: boolean; handCrops?: boolean }[] = [];
+  asked: { handImages?: boolean; handCrops?: boolean; still?: boolean }[] = [];
   /** A model URL whose load fails (asset-load-failed naming it), as a missing file would. */
   failing: string | null = null;
   private frame = 0;
@@ -72,9 +72,9 @@ class FakeTracker implements Tracker {
     if (this.failing && urls.includes(this.failing)) throw new TryOnError('asset-load-failed', `HTTP 404 for ${this.failing}`, { url: this.failing });
     this.configured.push(tasks);
   }
-  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handImages?: boolean; handCrops?: boolean }): Promise<TrackerResult> {
+  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handImages?: boolean; handCrops?: boolean; still?: boolean }): Promise<TrackerResult> {
     this.tracked++;
-    this.asked.push({ handImages: what.handImages, handCrops: what.handCrops });
+    this.asked.push({ handImages: what.handImages, handCrops: what.handCrops, still: what.still });
     const f = sequence.frames[this.frame++ % sequence.frames.length]!;
     const faces = what.face
       ? [{ landmarks: Float32Array.from(f.landmarks.flatMap((p) => [p[0]!, p[1]!, p[2] ?? 0])) }]
@@ -184,6 +184,8 @@ describe('Session under a fake clock', () => {
     session.setSource(source);
     await run(clock, 10, 1000 / 60);
     expect(tracker.tracked).toBe(10);
+    // A video's frames keep their own times (not the worker's still clock).
+    expect(tracker.asked.every((a) => a.still === false)).toBe(true);
     expect(faceLog.frames.length).toBe(10);
     // Frames 1-2 are unconfirmed (no face shown), from frame 3 on the face is there.
     expect(faceLog.frames.slice(0, 2).every((f) => f.face === null)).toBe(true);
@@ -314,6 +316,39 @@ describe('Session under a fake clock', () => {
     session.dispose();
   });
 
+  it('a frame in flight when the source changes is dropped: the new source starts from its own frames', async () => {
+    const clock = new FakeClock();
+    /** A tracker that answers each frame only when told to. */
+    class HeldTracker extends FakeTracker {
+      held: (() => void)[] = [];
+      override track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean }): Promise<TrackerResult> {
+        return new Promise((resolve) => { this.held.push(() => { void super.track(bitmap, timestamp, what).then(resolve); }); });
+      }
+    }
+    const tracker = new HeldTracker();
+    const ev = events();
+    const { session, source: first } = makeSession(clock, tracker, ev);
+    await session.mount({ type: 'probe-face', id: 'a' }, (p) => p);
+    session.setHandOcclusion(false);
+    await flush();
+    session.setSource(first);
+    await run(clock, 2, 1000 / 60);
+    expect(tracker.held.length).toBe(1);
+    // The page shows another photo while the first source's frame is being tracked.
+    const second: FrameSource = { kind: 'image', size: () => ({ width: 640, height: 480 }), grab: () => Promise.resolve({} as ImageBitmap) };
+    session.setSource(second);
+    tracker.held.shift()!();
+    await run(clock, 2, 1000 / 60);
+    expect(faceLog.frames.length).toBe(0);
+    expect(session.lastFrame).toBeNull();
+    // The next frame is the second source's, and it is used.
+    expect(tracker.held.length).toBe(1);
+    tracker.held.shift()!();
+    await run(clock, 2, 1000 / 60);
+    expect(faceLog.frames.length).toBe(1);
+    session.dispose();
+  });
+
   it('a still photo is drawn when its scene changes and twice a second, not every display frame; a video every frame', async () => {
     const clock = new FakeClock();
     const tracker = new FakeTracker();
@@ -325,6 +360,8 @@ describe('Session under a fake clock', () => {
     session.setSource(photo);
     await run(clock, 20, 1000 / 60);
     expect(tracker.tracked).toBe(3);
+    // A photo's frames go to the worker's fixed still clock (the same photo gives the same landmarks).
+    expect(tracker.asked.map((a) => a.still)).toEqual([true, true, true]);
     // One second with nothing changing: drawn by the 500 ms heartbeat only (2, give or take a frame), not 60 times.
     let before = renders.count;
     await run(clock, 60, 1000 / 60);

@@ -16,6 +16,7 @@ import { HandTask, clampNumHands } from './hand-task.js';
 import { PoseTask } from './pose-task.js';
 import { AssetError, modelBytes, setWasmBase, wasmRuntime, type WasmRuntime } from './runtime.js';
 import { SegmentationTask } from './segmentation-task.js';
+import { TaskClock } from './task-clock.js';
 
 interface WorkerScope {
   onmessage: ((event: MessageEvent<ToWorker>) => void) | null;
@@ -36,7 +37,7 @@ interface Tasks {
 let config: TrackerInit | null = null;
 let light: LightStep | null = null;
 const tasks: Tasks = { face: null, hands: null, segmentation: null, pose: null };
-let lastTimestamp = 0;
+const clock = new TaskClock();
 
 /** The init message's tasks: its `tasks`, plus the face and hand models named the older way. */
 function initialTasks(init: TrackerInit): TaskConfig {
@@ -124,9 +125,7 @@ function track(frame: TrackerFrame): void {
   const pixels = new FramePixels(frame.bitmap);
   const { width, height } = pixels;
   const { meanLuma, normalized } = light ? light.apply(pixels) : { meanLuma: null, normalized: false };
-  // VIDEO mode: every task's timestamps must keep increasing for its whole life; one clock for all.
-  const timestamp = Math.max(lastTimestamp + 1, Math.round(frame.timestamp));
-  lastTimestamp = timestamp;
+  const timestamp = clock.next(frame);
   const taskMs: TrackerResult['taskMs'] = {};
   const timed = <T>(kind: TaskKind, run: () => T): T => {
     const t0 = performance.now();
