@@ -7,6 +7,12 @@
  * (`fitIrisEdges`) where it is trusted, otherwise from the horizontal iris landmarks. The two are kept in
  * separate medians: once a few eyes have been measured on the image, the landmark values no longer count
  * (MediaPipe's horizontal iris reads several per cent wide on some faces, docs/scale.md).
+ *
+ * Frontal frames are the better ruler: a shopper who turns the head to see the side of a frame keeps
+ * looking at the screen, so the eyes turn back towards the camera and the iris is not foreshortened by
+ * the head's yaw as the model assumes (1 / cos(yaw) - 1: 3.5 % large at 15 degrees, 41 % at 45). Once
+ * enough frontal eyes are measured, turned frames no longer move the scale; without them (a still of a
+ * turned head) every frame counts.
  */
 import type { FaceState } from '../core/frame-state.js';
 import { backProject } from '../math/camera.js';
@@ -20,6 +26,35 @@ import type { IrisEdgeFit } from './iris-edges.js';
 /** Image-fitted eyes needed before the edge median replaces the landmark median. */
 const MIN_EDGE_SAMPLES = 3;
 
+/** Heads turned by at most this yaw (degrees) measure the iris frontally (gaze bias at most 3.5 %, above). */
+export const FRONTAL_YAW_DEG = 15;
+/** Frontal eye measurements (two a frame) needed before turned frames stop counting. */
+const MIN_FRONTAL_SAMPLES = 6;
+
+/** Per-eye face scales of one iris source: every frame's, and the frontal frames' alone. */
+class ScaleMedians {
+  readonly all = new FaceScaleEstimator(90);
+  readonly frontal = new FaceScaleEstimator(90);
+  add(value: number, frontal: boolean): void {
+    this.all.add(value);
+    if (frontal) this.frontal.add(value);
+  }
+  /** The frontal median once it has enough eyes, else every frame's. */
+  get inForce(): FaceScaleEstimator {
+    return this.frontal.count >= MIN_FRONTAL_SAMPLES ? this.frontal : this.all;
+  }
+  reset(): void {
+    this.all.reset();
+    this.frontal.reset();
+  }
+}
+
+/** The head's yaw in degrees under a camera-frame rotation of the canonical face (0 facing the camera). */
+export function headYawDeg(rotation: readonly number[]): number {
+  // The face's forward axis (model +z) in the camera frame is the rotation's third column.
+  return (Math.atan2(rotation[2]!, -rotation[8]!) * 180) / Math.PI;
+}
+
 export interface FaceStateOptions {
   smoothing?: OneEuroOptions;
 }
@@ -27,8 +62,8 @@ export interface FaceStateOptions {
 export class FaceStateBuilder {
   private readonly filter: OneEuroFilter;
   /** Per-eye face scales from image edges, and from landmarks (45 frames of two eyes each). */
-  private readonly edgeScale = new FaceScaleEstimator(90);
-  private readonly landmarkScale = new FaceScaleEstimator(90);
+  private readonly edgeScale = new ScaleMedians();
+  private readonly landmarkScale = new ScaleMedians();
   private source: IrisSource = 'landmarks';
   private previous: Pose | null = null;
   private lastQuaternion: [number, number, number, number] | null = null;
@@ -62,12 +97,13 @@ export class FaceStateBuilder {
     const edges = { right: trusted(iris?.right), left: trusted(iris?.left) };
     const estimate = estimateFacePose(landmarks, k, this.previous ?? undefined, edges);
     this.previous = estimate.canonicalPose;
+    const frontal = Math.abs(headYawDeg(estimate.canonicalPose.rotation)) <= FRONTAL_YAW_DEG;
     for (const eye of estimate.eyes) {
       if (eye.rejected) continue;
-      (eye.source === 'edges' ? this.edgeScale : this.landmarkScale).add(faceScaleFromIris(eye.irisScale, irisDiameterMm));
+      (eye.source === 'edges' ? this.edgeScale : this.landmarkScale).add(faceScaleFromIris(eye.irisScale, irisDiameterMm), frontal);
     }
-    this.source = this.edgeScale.count >= MIN_EDGE_SAMPLES ? 'edges' : 'landmarks';
-    const faceScale = (this.source === 'edges' ? this.edgeScale : this.landmarkScale).current();
+    this.source = this.edgeScale.all.count >= MIN_EDGE_SAMPLES ? 'edges' : 'landmarks';
+    const faceScale = this.scaleMedian.current();
     const t = estimate.canonicalPose.translation;
     let q = quaternionFromMat3(estimate.canonicalPose.rotation);
     // q and -q are the same rotation: keep the sign continuous so the filter does not swing through 180 degrees.
@@ -100,9 +136,18 @@ export class FaceStateBuilder {
     };
   }
 
+  private get scaleMedian(): FaceScaleEstimator {
+    return (this.source === 'edges' ? this.edgeScale : this.landmarkScale).inForce;
+  }
+
   /** How many eye measurements the face scale median in force is built on (two per frame). */
   get scaleSamples(): number {
-    return (this.source === 'edges' ? this.edgeScale : this.landmarkScale).count;
+    return this.scaleMedian.count;
+  }
+
+  /** Whether the face scale in force comes from frontal frames only (turned frames no longer count). */
+  get scaleFromFrontal(): boolean {
+    return this.scaleMedian === (this.source === 'edges' ? this.edgeScale : this.landmarkScale).frontal;
   }
 
   /** Whether the face scale in force comes from image-fitted iris edges or from the iris landmarks. */

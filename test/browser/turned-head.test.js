@@ -19,6 +19,10 @@
 // (c) earrings: at +-45 deg the far stud is hidden (the truth: its lobe is not visible) and the near one
 //     drawn, the SDK's piercing anchor and the drawn stud within 20 mm (earrings-photos.test.js's tolerance)
 //     of the transferred lobe label.
+// (d) a live stream (canvas.captureStream, one session, no reset between views): frontal frames, then the
+//     head held at -45 degrees (the mirror side, whose still reads the face scale about 1.21) for longer than
+//     the scale median's window: the face scale stays the frontal one (turned frames stop counting once
+//     frontal ones are measured) and the beanie's cuff stays within 5 mm of the forehead anchor.
 // Figures for 0/15/30 degrees are logged too. Screenshots: /tmp/shots/turned-<yaw>.png (the render) and
 // turned-<yaw>-items.png (the products over it).
 import { headAnchor } from '/dist/plugin.js';
@@ -232,5 +236,68 @@ describe('turned head to 45 degrees: glasses, hat, earrings on photo-textured re
       check(en.studMm <= EARRING_TOLERANCE_MM + 3, `${r.yaw} deg: the near stud drawn within ${EARRING_TOLERANCE_MM + 3} mm of the lobe (${f1(en.studMm)} mm)`);
     }
     assert(failures.length === 0, failures.join('; '));
+  });
+  it('a live stream: the head held at -45 degrees after frontal frames keeps the frontal face scale, and the hat its line', async () => {
+    const head = await buildHead(LABELS.images[PHOTO].path);
+    const views = {};
+    for (const yaw of [0, -45]) {
+      const r = await renderTurned(head, { yaw, K, distance: DISTANCE });
+      views[yaw] = { r, img: await loadImage(r.url) };
+    }
+    // The stream's canvas shows the current view; a pixel in the corner changes every frame so that the
+    // stream delivers frames while the view is held.
+    const canvas = document.createElement('canvas');
+    canvas.width = K.width;
+    canvas.height = K.height;
+    const ctx = canvas.getContext('2d');
+    let shown = views[0].img, tick = 0;
+    const paint = () => { ctx.drawImage(shown, 0, 0); ctx.fillStyle = tick++ % 2 ? '#9aa3ab' : '#9aa3ac'; ctx.fillRect(0, 0, 1, 1); };
+    paint();
+    const timer = setInterval(paint, 33);
+    const stream = canvas.captureStream(30);
+    const viewer = await makeViewer(views[0].img);
+    viewer.intrinsics = K;
+    viewer.srcObject = stream;
+    /** Resolves after `n` more tracked frames with a face (new frame times); returns their face scales. */
+    const frames = async (n, timeoutMs = 120000) => {
+      const scales = [];
+      let last = viewer.frameState?.time;
+      const until = performance.now() + timeoutMs;
+      while (scales.length < n && performance.now() < until) {
+        await new Promise((r) => setTimeout(r, 20));
+        const s = viewer.frameState;
+        if (!s || s.time === last) continue;
+        last = s.time;
+        if (s.face) scales.push(s.face.modelScale);
+      }
+      assert(scales.length === n, `${n} tracked frames with a face (got ${scales.length})`);
+      return scales;
+    };
+    try {
+      await viewer.mount(GLASSES);
+      for (const p of PRODUCTS.slice(1)) await viewer.mount(p, { add: true });
+      const frontal = await frames(12);
+      shown = views[-45].img;
+      // Frames in flight still show the frontal view: skip a few, then hold -45 for 40 tracked frames
+      // (80 eye measurements, nearly the median's 90-eye window: with every frame counting the median would
+      // be the turned frames').
+      await frames(3);
+      const turned = await frames(40);
+      const face = viewer.frameState.face;
+      const hat = drawn(renderOnly(viewer, BEANIE.id));
+      const anchor = headAnchor(face, 'forehead');
+      const a = project(viewer, views[-45].img, anchor);
+      const edge = hat.lowestIn(a.x);
+      const hatMm = edge === null ? NaN : ((edge - a.y) * anchor.z) / K.fy;
+      await screenshot(viewer, views[-45].img, 'live-45-items', [{ p: a, color: '#ffff00' }]);
+      const f = frontal.at(-1), t = turned.at(-1);
+      console.log(`live stream: face scale ${f.toFixed(3)} after 12 frontal frames; ${turned[0].toFixed(3)} .. ${t.toFixed(3)} over 40 frames at -45 deg (SDK yaw ${f1(yawDeg(face))}); hat line ${sgn(hatMm)} mm from the forehead anchor`);
+      assert(Math.abs(t / f - 1) < 0.01, `the face scale held at -45 deg: ${t.toFixed(3)} against ${f.toFixed(3)} frontal`);
+      assert(Math.abs(hatMm) <= 5, `hat line within 5 mm of the forehead anchor at -45 deg on the live stream (${f1(hatMm)} mm)`);
+    } finally {
+      clearInterval(timer);
+      stream.getTracks().forEach((tr) => tr.stop());
+      viewer.remove();
+    }
   });
 });

@@ -5,7 +5,7 @@ import { applyMat3, mulMat3, rodrigues } from '../../src/math/rotation.js';
 import type { Intrinsics, Pose, Vec2 } from '../../src/math/types.js';
 import { canonicalFace, FACE } from '../../src/tracking/canonical-face.js';
 import { estimateFacePose, faceScaleFromIris, FaceScaleEstimator, metricPose, type IrisEdgePoints } from '../../src/tracking/face-pose.js';
-import { FaceStateBuilder } from '../../src/tracking/face-state.js';
+import { FaceStateBuilder, FRONTAL_YAW_DEG, headYawDeg } from '../../src/tracking/face-state.js';
 import type { IrisEdgeFit } from '../../src/tracking/iris-edges.js';
 
 const K: Intrinsics = { fx: 1000, fy: 1000, cx: 650, cy: 355, width: 1280, height: 720 };
@@ -192,6 +192,76 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
     const canonicalPd = Math.hypot(m[FACE.leftIrisCentre]!.x - m[FACE.rightIrisCentre]!.x, m[FACE.leftIrisCentre]!.y - m[FACE.rightIrisCentre]!.y, m[FACE.leftIrisCentre]!.z - m[FACE.rightIrisCentre]!.z);
     expect(pd).toBeCloseTo(canonicalPd * scale, 0);
     expect(builder.scaleSamples).toBe(2 + 6);
+  });
+});
+
+describe('a turned head does not move the face scale measured frontally', () => {
+  const t = { x: 10, y: 5, z: 500 };
+  const scale = 1.03;
+  const fit = (p: IrisEdgePoints): IrisEdgeFit => ({ ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100 });
+  const poseAt = (yawDeg: number) => mulMat3(rodrigues({ x: 0, y: (yawDeg * Math.PI) / 180, z: 0 }), FRONTAL);
+  /** Edges of irises that look at the camera (the shopper watches the screen): each limbus faces the camera, not the face's front. */
+  const gazeEdges = (rotation: number[]): { right: IrisEdgeFit; left: IrisEdgeFit } => {
+    const m = canonicalFace();
+    const eye = (id: number): IrisEdgeFit => {
+      const c0 = applyMat3(rotation, { x: m[id]!.x * scale, y: m[id]!.y * scale, z: m[id]!.z * scale });
+      const c = { x: c0.x + t.x, y: c0.y + t.y, z: c0.z + t.z };
+      // Across the line of sight, in the horizontal plane: (0, 1, 0) x c, normalised.
+      const n = Math.hypot(c.z, c.x);
+      const h = { x: c.z / n, y: 0, z: -c.x / n };
+      const end = (s: number) => projectPoint(K, { x: c.x + s * h.x, y: c.y, z: c.z + s * h.z });
+      return fit({ a: end(-11.7 / 2), b: end(11.7 / 2) });
+    };
+    return { right: eye(FACE.rightIrisCentre), left: eye(FACE.leftIrisCentre) };
+  };
+  const frame = (builder: FaceStateBuilder, yawDeg: number, i: number) => {
+    const R = poseAt(yawDeg);
+    return builder.build(render(R, t, scale), K, i * 33, 11.7, gazeEdges(R));
+  };
+
+  it('headYawDeg reads the yaw of a camera-frame face rotation', () => {
+    expect(headYawDeg(FRONTAL)).toBeCloseTo(0, 9);
+    expect(Math.abs(headYawDeg(poseAt(30)))).toBeCloseTo(30, 6);
+    expect(headYawDeg(poseAt(30))).toBeCloseTo(-headYawDeg(poseAt(-30)), 6);
+  });
+
+  it('frontal frames first: turning to 35 degrees while looking at the screen keeps the scale', () => {
+    const builder = new FaceStateBuilder();
+    let state = frame(builder, 0, 0);
+    for (let i = 1; i < 5; i++) state = frame(builder, i % 2 ? 4 : -4, i);
+    const frontal = state.modelScale;
+    expect(frontal).toBeCloseTo(scale, 2);
+    // 90 turned frames, more than the median's window: the irises read 1 / cos(35 deg) large against the model.
+    for (let i = 5; i < 95; i++) state = frame(builder, 35, i);
+    expect(builder.scaleFromFrontal).toBe(true);
+    expect(state.modelScale).toBeCloseTo(frontal, 6);
+    // The metric pose follows: the depth stays that of a 1.03 face at 50 cm (the turned head's centre moved).
+    expect(Math.abs(state.irisRight.z - t.z) / t.z).toBeLessThan(0.06);
+  });
+
+  it('a still of a turned head has no frontal frame: its own frames give the scale, with the gaze bias', () => {
+    const builder = new FaceStateBuilder();
+    let state = frame(builder, 35, 0);
+    for (let i = 1; i < 15; i++) state = frame(builder, 35, i);
+    expect(builder.scaleFromFrontal).toBe(false);
+    // 1 / cos(35 deg) = 1.22: the face reads about 0.82 times its size (what the gate keeps out of a live session).
+    expect(state.modelScale / scale).toBeGreaterThan(0.78);
+    expect(state.modelScale / scale).toBeLessThan(0.88);
+  });
+
+  it(`frames within ${FRONTAL_YAW_DEG} degrees count as frontal; the turned frames count until 3 frontal ones are in`, () => {
+    const builder = new FaceStateBuilder();
+    for (let i = 0; i < 10; i++) frame(builder, 35, i);
+    const turned = builder.build(render(poseAt(35), t, scale), K, 330, 11.7, gazeEdges(poseAt(35))).modelScale;
+    frame(builder, 12, 11);
+    frame(builder, -12, 12);
+    expect(builder.scaleFromFrontal).toBe(false);
+    const state = frame(builder, 10, 13);
+    expect(builder.scaleFromFrontal).toBe(true);
+    expect(builder.scaleSamples).toBe(6);
+    // Looking at the camera from 10-12 degrees reads the iris 1.5-2.2 % large: the scale is within 3 % of the truth, the turned one was 18 % off.
+    expect(Math.abs(state.modelScale / scale - 1)).toBeLessThan(0.03);
+    expect(Math.abs(turned / scale - 1)).toBeGreaterThan(0.12);
   });
 });
 
