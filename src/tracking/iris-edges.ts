@@ -25,8 +25,9 @@
  *    The band of rows is tried at three heights (landmark centre, +/- 0.15 radii) and the trusted fit with
  *    the smallest relative residual kept (a landmark centre off the iris's middle puts rows on a lid).
  * 4. The fit is refused (`ok: false`, with a reason) when either side has too few edge points, when the
- *    points do not lie on a circle (residual), when the centre is far from the landmark centre, or when
- *    the diameter disagrees with the landmarks' by more than the bounds; callers then use the landmarks.
+ *    points do not lie on a circle (residual), when the centre is far from the landmark centre, when the
+ *    edges are blurred past a fifth of the radius (out of focus), or when the diameter disagrees with the
+ *    landmarks' by more than the bounds; callers then use the landmarks.
  *
  * Pure and small: it runs in the tracking worker on two grey eye crops per frame (well under a millisecond).
  */
@@ -64,6 +65,12 @@ export interface IrisEdgeOptions {
   /** Largest RMS row residual of the circle fit, px, and relative to the radius (the larger applies). */
   maxResidualPx?: number;
   maxResidualRel?: number;
+  /**
+   * Largest edge blur (the fitted step's sigma) relative to the radius. Beyond it the first-order curvature
+   * correction no longer holds (-sigma^2 / R^2 is 5 % at 0.22 R and grows fast) and the gradient maximum
+   * wanders: an eye out of focus behind a hand held to the camera read 22 % small at 0.25-0.36 R.
+   */
+  maxBlurRel?: number;
 }
 
 export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
@@ -78,9 +85,10 @@ export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
   landmarkBounds: [0.72, 1.08],
   maxResidualPx: 0.6,
   maxResidualRel: 0.07,
+  maxBlurRel: 0.22,
 };
 
-export type IrisEdgeFailure = 'outside' | 'rows' | 'residual' | 'landmarks';
+export type IrisEdgeFailure = 'outside' | 'rows' | 'residual' | 'landmarks' | 'blur';
 
 export interface IrisEdgeFit {
   /** Whether the image fit is trusted; otherwise use the landmarks. */
@@ -438,6 +446,7 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const rowsUsed = Math.min(kept.filter((q) => q.side < 0).length, kept.filter((q) => q.side > 0).length);
   const result: IrisEdgeFit = { ok: true, diameter, landmarkDiameter, a, b, rowsFound, rowsUsed, residual, contrast, blur };
   if (!(residual <= Math.max(o.maxResidualPx, o.maxResidualRel * R))) return { ...result, ok: false, reason: 'residual' };
+  if (blur > o.maxBlurRel * R) return { ...result, ok: false, reason: 'blur' };
   const ratio = diameter / landmarkDiameter;
   if (!(ratio >= o.landmarkBounds[0] && ratio <= o.landmarkBounds[1])) return { ...result, ok: false, reason: 'landmarks' };
   return result;

@@ -167,6 +167,22 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     expect(rows.length).toBe(9);
   });
 
+  it('refuses an iris blurred past a fifth of its radius (out of focus); the same blur on a larger iris passes', () => {
+    const fitAt = (R: number, sigma: number) => {
+      const size = Math.ceil(4 * R + 16);
+      const eye: EyeSpec = { width: size, height: Math.ceil(3 * R + 12), cx: size / 2 + 0.37, cy: Math.ceil(3 * R + 12) / 2 - 0.21, R, gaussian: sigma, pupil: 20, iris: 75 };
+      return fitIrisEdges(drawEye(eye), input(eye, { dx: 0.5, dy: -0.4, scale: 1.06 }));
+    };
+    // A 12 px iris under sigma 2 px (the blurred eye behind a thumb held to the camera, 0.25-0.36 R there).
+    const small = fitAt(6, 2);
+    expect(small.ok).toBe(false);
+    expect(small.reason).toBe('blur');
+    expect(small.blur / (small.diameter / 2)).toBeGreaterThan(0.22);
+    const large = fitAt(12, 2);
+    expect(large.ok).toBe(true);
+    expect(Math.abs(large.diameter / 24 - 1)).toBeLessThan(0.015);
+  });
+
   it('keeps the same iris size across resolutions (one eye at 1x, 2x, 3x: within 1 %)', () => {
     // The resolution test of issue 9 in miniature: one physical eye with a fixed optical blur in the
     // 1920-px frame's pixels (1.5 px), rendered at a third, two thirds and the full size; the resampling to
