@@ -26,7 +26,7 @@
  *    the smallest relative residual kept (a landmark centre off the iris's middle puts rows on a lid).
  * 4. The fit is refused (`ok: false`, with a reason) when either side has too few edge points, when the
  *    points do not lie on a circle (residual), when the centre is far from the landmark centre, when the
- *    edges are blurred past a fifth of the radius (out of focus), or when the diameter disagrees with the
+ *    edges are blurred past a pixel and a fifth of the radius (out of focus), or when the diameter disagrees with the
  *    landmarks' by more than the bounds; callers then use the landmarks.
  *
  * Pure and small: it runs in the tracking worker on two grey eye crops per frame (well under a millisecond).
@@ -66,11 +66,18 @@ export interface IrisEdgeOptions {
   maxResidualPx?: number;
   maxResidualRel?: number;
   /**
-   * Largest edge blur (the fitted step's sigma) relative to the radius. Beyond it the first-order curvature
-   * correction no longer holds (-sigma^2 / R^2 is 5 % at 0.22 R and grows fast) and the gradient maximum
-   * wanders: an eye out of focus behind a hand held to the camera read 22 % small at 0.25-0.36 R.
+   * Largest edge blur (the fitted step's sigma) relative to the radius, once the blur exceeds `blurFloorPx`.
+   * Beyond it the first-order curvature correction no longer holds (-sigma^2 / R^2 is 5 % at 0.22 R and grows
+   * fast) and the gradient maximum wanders: an eye out of focus behind a hand held to the camera read 22 %
+   * small at 0.25-0.36 R (1.5-2.2 px).
    */
   maxBlurRel?: number;
+  /**
+   * Blur below this (px) is not held against the radius: up to about a pixel the estimate is mostly the
+   * pixels' and the profile sampling's own (0.5 px for a sharp edge), not a defocused eye, and a 4-8 px iris
+   * would always exceed 0.22 R.
+   */
+  blurFloorPx?: number;
 }
 
 export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
@@ -86,6 +93,7 @@ export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
   maxResidualPx: 0.6,
   maxResidualRel: 0.07,
   maxBlurRel: 0.22,
+  blurFloorPx: 1,
 };
 
 export type IrisEdgeFailure = 'outside' | 'rows' | 'residual' | 'landmarks' | 'blur';
@@ -446,7 +454,7 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const rowsUsed = Math.min(kept.filter((q) => q.side < 0).length, kept.filter((q) => q.side > 0).length);
   const result: IrisEdgeFit = { ok: true, diameter, landmarkDiameter, a, b, rowsFound, rowsUsed, residual, contrast, blur };
   if (!(residual <= Math.max(o.maxResidualPx, o.maxResidualRel * R))) return { ...result, ok: false, reason: 'residual' };
-  if (blur > o.maxBlurRel * R) return { ...result, ok: false, reason: 'blur' };
+  if (blur > o.blurFloorPx && blur > o.maxBlurRel * R) return { ...result, ok: false, reason: 'blur' };
   const ratio = diameter / landmarkDiameter;
   if (!(ratio >= o.landmarkBounds[0] && ratio <= o.landmarkBounds[1])) return { ...result, ok: false, reason: 'landmarks' };
   return result;

@@ -167,7 +167,7 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     expect(rows.length).toBe(9);
   });
 
-  it('refuses an iris blurred past a fifth of its radius (out of focus); the same blur on a larger iris passes', () => {
+  it('refuses an iris blurred past a pixel and a fifth of its radius (out of focus); the same blur on a larger iris passes, and sub-pixel blur on a small one', () => {
     const fitAt = (R: number, sigma: number) => {
       const size = Math.ceil(4 * R + 16);
       const eye: EyeSpec = { width: size, height: Math.ceil(3 * R + 12), cx: size / 2 + 0.37, cy: Math.ceil(3 * R + 12) / 2 - 0.21, R, gaussian: sigma, pupil: 20, iris: 75 };
@@ -181,6 +181,11 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     const large = fitAt(12, 2);
     expect(large.ok).toBe(true);
     expect(Math.abs(large.diameter / 24 - 1)).toBeLessThan(0.015);
+    // Sub-pixel blur is the pixels' own, not defocus: not held against a small radius (0.8 px on R 3.5 is 0.23 R).
+    const tiny = fitAt(3.5, 0.7);
+    expect(tiny.reason).not.toBe('blur');
+    expect(tiny.blur).toBeLessThan(1);
+    expect(tiny.blur / 3.5).toBeGreaterThan(0.22);
   });
 
   it('keeps the same iris size across resolutions (one eye at 1x, 2x, 3x: within 1 %)', () => {
