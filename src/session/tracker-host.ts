@@ -8,7 +8,7 @@
 import { toTryOnError, type TryOnError } from '../core/errors.js';
 import type { OptionalTracker, TrackerNeeds } from '../core/frame-state.js';
 import type { TrackerResult } from '../tracking/protocol.js';
-import { TrackerClient, type TrackerClientOptions, type TrackerTasks } from '../tracking/tracker-client.js';
+import { TrackerClient, type TrackerClientOptions, type TrackerTasks, type TrackRequest } from '../tracking/tracker-client.js';
 
 /** The worker options and model URLs the viewer resolves from its attributes. */
 export type TrackerHostOptions = Omit<TrackerClientOptions, 'faceModelUrl' | 'handModelUrl'> & {
@@ -46,7 +46,7 @@ export const anyNeeds = (n: ResolvedNeeds): boolean => n.face || n.hands > 0 || 
 /** What the session asks of the tracker, so tests can drive a session with a fake one. */
 export interface Tracker {
   configure(tasks: TrackerTasks): Promise<void>;
-  track(bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean; still?: boolean }): Promise<TrackerResult>;
+  track(bitmap: ImageBitmap, timestamp: number, what: TrackRequest): Promise<TrackerResult>;
   dispose(): void;
 }
 
@@ -127,7 +127,7 @@ export class TrackerHost {
    * Sends a frame when none is in flight: `grab` is called only then (a still image's source hands out its
    * bitmap again). Returns whether a frame was sent.
    */
-  send(grab: () => Promise<ImageBitmap> | null, what: { face: boolean; hands: boolean; segmentation: boolean; pose: boolean; handCrops: boolean; handImages: boolean; still?: boolean }, now: () => number): boolean {
+  send(grab: () => Promise<ImageBitmap> | null, what: TrackRequest, now: () => number): boolean {
     const tracker = this.tracker;
     if (!tracker || this.inFlight) return false;
     const grabbed = grab();
