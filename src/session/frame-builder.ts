@@ -78,7 +78,10 @@ export class FrameBuilder {
       score: h.score,
       ...(h.crop ? { image: h.crop } : {}),
     }));
-    const hands = this.hands.update(raw, intrinsics, result.timestamp, inputs.handScale);
+    // The pose filters run on the tracker's task clock, not on wall-clock time: a still photo's frames are
+    // tracked whenever the machine gets to them, and their pose must not depend on it (protocol.ts).
+    const filterTime = result.taskTimestamp;
+    const hands = this.hands.update(raw, intrinsics, filterTime, inputs.handScale);
     let face: FaceState | null = null;
     let reason: string | undefined;
     const rawFace = result.faces[0];
@@ -87,7 +90,7 @@ export class FrameBuilder {
       const verdict = gateFace(landmarks, result, raw.map((h) => h.landmarks), this.gate);
       if (verdict.ok) {
         try {
-          face = this.face.build(landmarks, intrinsics, result.timestamp, inputs.irisDiameterMm, rawFace.iris);
+          face = this.face.build(landmarks, intrinsics, filterTime, inputs.irisDiameterMm, rawFace.iris);
         } catch {
           face = null;
         }

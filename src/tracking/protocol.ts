@@ -122,7 +122,14 @@ export interface TrackedPose {
 export interface TrackerResult {
   type: 'result';
   id: number;
+  /** The frame's own timestamp (TrackerFrame.timestamp). */
   timestamp: number;
+  /**
+   * The timestamp the worker gave MediaPipe's tasks for this frame (task-clock.ts): a still photo's frames
+   * STILL_FRAME_MS apart, live frames at their own spacing. The pose filters run on it too, so a photo's
+   * pose, like its landmarks, does not depend on when its frames happened to be tracked.
+   */
+  taskTimestamp: number;
   width: number;
   height: number;
   faces: TrackedFace[];

@@ -82,7 +82,7 @@ class FakeTracker implements Tracker {
     const hands = what.hands
       ? Array.from({ length: this.hands }, (_, i) => ({ ...fakeHand(150 + i * 300, 380), handedness: i ? 'Left' as const : 'Right' as const, score: 0.95 }))
       : [];
-    return { type: 'result', id: this.tracked, timestamp, width: sequence.width, height: sequence.height, faces, hands, poses: [], taskMs: {}, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
+    return { type: 'result', id: this.tracked, timestamp, taskTimestamp: timestamp, width: sequence.width, height: sequence.height, faces, hands, poses: [], taskMs: {}, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
   }
   dispose(): void {}
 }

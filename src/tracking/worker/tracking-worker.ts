@@ -152,7 +152,7 @@ function track(frame: TrackerFrame): void {
     ...(segmentation ? [segmentation.data.buffer] : []),
   ] as Transferable[];
   const result: TrackerResult = {
-    type: 'result', id: frame.id, timestamp: frame.timestamp, width, height,
+    type: 'result', id: frame.id, timestamp: frame.timestamp, taskTimestamp: timestamp, width, height,
     faces, hands, poses, taskMs,
     meanLuma, lightNormalized: normalized, inferenceMs: performance.now() - started,
   };
