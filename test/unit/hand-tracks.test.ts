@@ -88,6 +88,15 @@ describe('HandTracker ids', () => {
     expect(id1).not.toBe(id0);
   });
 
+  it('keeps the id of a moving hand when the clock steps back (a new tracker worker)', () => {
+    const tracker = new HandTracker();
+    const at = (f: number) => hand('Right', { x: -200 + 30 * f, y: 0, z: 500 });
+    const id0 = tracker.update([at(0)], K_720, 10000)[0]!.id;
+    for (let f = 1; f <= 5; f++) tracker.update([at(f)], K_720, 10000 + f * 33);
+    // The new worker's clock starts behind: the hand has not moved backwards.
+    expect(tracker.update([at(6)], K_720, 500)[0]!.id).toBe(id0);
+  });
+
   it('a hand far from every track (beyond the gate) is a new hand', () => {
     const tracker = new HandTracker();
     const id0 = tracker.update([hand('Right', { x: -250, y: 0, z: 500 })], K_720, 0)[0]!.id;

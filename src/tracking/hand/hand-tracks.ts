@@ -174,7 +174,9 @@ export class HandTracker {
     const centres = hands.map((h) => palmCentre(h.landmarks));
     const sizes = hands.map((h) => Math.max(palmSizePx(h.landmarks), 1));
     const cost = hands.map((h, r) => this.tracks.map((t) => {
-      const dt = timestampMs - t.time;
+      // Time can step back once when a new tracker worker's clock starts (its still clock behind the old one's):
+      // predict no motion then rather than motion backwards.
+      const dt = Math.max(0, timestampMs - t.time);
       const px = t.centre.x + t.velocity.x * dt;
       const py = t.centre.y + t.velocity.y * dt;
       const d = Math.hypot(centres[r]!.x - px, centres[r]!.y - py) / Math.max(t.size, sizes[r]!);
