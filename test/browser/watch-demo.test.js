@@ -76,7 +76,8 @@ describe('watch: the demo shop', function () {
     await shot(viewer, 'photo');
     assert(face.includes(`${Math.round(m.wristCircumference)} mm`), `the panel shows the report's wrist (${face}, ${m.wristCircumference})`);
     assert(/^[SML] \(\d+-\d+ mm\)$/.test(suggested), `the panel suggests a size (${suggested})`);
-    assert(hint === fits.at(-1).advice, 'the hint is the SDK\'s advice');
+    // The panel paints the latest report within 200 ms (a readable rate), so the hint may trail the last event briefly.
+    await until('the hint is the SDK\'s advice of the latest report', () => doc.getElementById('fit-hint').textContent === fits.at(-1).advice, 5000);
     assert(drawn > 500, `the watch is drawn on the photo (${drawn} px)`);
 
     // The picker (the SDK's <tryon-size-picker>) switches to L: the table, the facts and the report follow.
