@@ -17,6 +17,13 @@ import { unionNeeds, type ResolvedNeeds } from './tracker-host.js';
 
 /** Frames over which fit measurements are medians (landmarks jitter by a pixel or two from frame to frame). */
 export const FIT_WINDOW = 15;
+/**
+ * A face item's fit medians restart when the face scale in force moves by more than this from the one they
+ * were measured under: the measures are in mm through that scale, and a median across the change mixes two
+ * rulers. On a still the iris median settles within its 15 frames (the frontal or image-fitted median taking
+ * over), and the report kept the first frames' PD: 58 mm where the settled scale read 71.
+ */
+export const FIT_RULER_CHANGE = 0.02;
 /** The fixed physics step, seconds (`ItemInstance.step`). */
 export const FIXED_STEP_SECONDS = 1 / 60;
 /** Most fixed steps per display frame: after a long stall the simulation skips ahead instead of spiralling. */
@@ -37,6 +44,8 @@ export interface MountedItem {
   fit: FitReport | null;
   readonly abort: AbortController;
   readonly fitHistory: Map<string, number[]>;
+  /** The face scale (FaceState.modelScale) the fit history was measured under; null before the first. */
+  fitRuler: number | null;
   /** The item's physics world once it asked for one (`host.physics()`). */
   readonly physics: { world: Promise<PhysicsWorld> | null };
 }
@@ -173,7 +182,7 @@ export class ItemSlots {
     this.services.root.add(instance.group);
     this.services.occluders.add(occluderGroup);
     const item: MountedItem = {
-      plugin, product, instance, needs, sizeId, occluderGroup, occlusion, fit: null, abort, fitHistory: new Map(), physics,
+      plugin, product, instance, needs, sizeId, occluderGroup, occlusion, fit: null, abort, fitHistory: new Map(), fitRuler: null, physics,
     };
     this.items.push(item);
     return item;
@@ -255,6 +264,11 @@ export class ItemSlots {
         }
       }
       if (update.fit && fits) {
+        const ruler = m.needs.face ? frame.face?.modelScale : undefined;
+        if (ruler !== undefined) {
+          if (m.fitRuler !== null && Math.abs(ruler / m.fitRuler - 1) > FIT_RULER_CHANGE) m.fitHistory.clear();
+          if (m.fitHistory.size === 0) m.fitRuler = ruler;
+        }
         m.fit = this.smooth(m, update.fit);
         reported.push(m);
       }

@@ -82,7 +82,12 @@ export interface SessionOptions {
   trackerFactory?: TrackerFactory;
 }
 
-/** Fit events at most this often per item, milliseconds. */
+/**
+ * Fit events at most this often per item, milliseconds of the tracker's task clock (TrackerResult.taskTimestamp):
+ * a live video's own time, while a still photo's frames are 500 ms apart on it, so each of a still's frames
+ * reports and its last report is the still's final one (on the wall clock its last frames, tracked in quick
+ * succession, went unreported and `fitReport` kept an earlier frame's PD, 58 mm where the final was 71).
+ */
 const FIT_EVENT_INTERVAL_MS = 250;
 /**
  * Longest a still photo's picture goes undrawn, ms: a shopper's device would otherwise draw the same still
@@ -117,6 +122,8 @@ export class Session {
   private handOcclusion = true;
   private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
   private readonly lastFitAt = new Map<string, number>();
+  /** The task-clock time of the last tracker result (fit events are spaced on it). */
+  private lastTaskTime = 0;
   /** While above 0 a snapshot has borrowed a size: no redraw, no placement from new frames. */
   private borrowing = 0;
   /** The queue of size changes and borrowed-size snapshots. */
@@ -409,6 +416,7 @@ export class Session {
       this.trackingState = built.tracking;
       this.hooks.onTracking(built.tracking, built.reason);
     }
+    this.lastTaskTime = result.taskTimestamp;
     this.apply(frame);
     this.lastSdkMs = performance.now() - started;
     this.hooks.onFrame?.(frame, result);
@@ -421,8 +429,10 @@ export class Session {
     const reported = this.place(frame, true);
     for (const m of reported) {
       const last = this.lastFitAt.get(m.product.id) ?? -Infinity;
-      if (!m.fit || frame.time - last <= FIT_EVENT_INTERVAL_MS) continue;
-      this.lastFitAt.set(m.product.id, frame.time);
+      // A clock that stepped back (a new tracker worker) reports at once.
+      const since = this.lastTaskTime - last;
+      if (!m.fit || (since >= 0 && since <= FIT_EVENT_INTERVAL_MS)) continue;
+      this.lastFitAt.set(m.product.id, this.lastTaskTime);
       this.hooks.onFit({ ...m.fit, productId: m.product.id, sizeId: m.sizeId, scaleSource: frame.scale.source });
     }
   }

@@ -16,6 +16,7 @@ import type { FrameState, ItemHost, ItemPlugin, ProductBase, TrackerNeeds } from
 import { TryOnError } from '../../src/core/errors.js';
 import { priorIntrinsics } from '../../src/math/camera.js';
 import { FIXED_STEP_SECONDS } from '../../src/session/item-host.js';
+import { TaskClock } from '../../src/tracking/worker/task-clock.js';
 
 const sequence = JSON.parse(readFileSync(join(process.cwd(), 'test/fixtures/face-landmarks-sequence.json'), 'utf8')) as {
   width: number; height: number; frames: { t_ms: number; landmarks: number[][] }[];
@@ -66,6 +67,8 @@ class FakeTracker implements Tracker {
   /** A model URL whose load fails (asset-load-failed naming it), as a missing file would. */
   failing: string | null = null;
   private frame = 0;
+  /** The worker's clock for MediaPipe (and the pose filters and fit events): a still's frames 500 ms apart. */
+  private readonly clock = new TaskClock();
   async start(): Promise<void> {}
   async configure(tasks: TrackerTasks): Promise<void> {
     const urls = [tasks.face?.modelUrl, tasks.hands?.modelUrl, tasks.segmentation?.modelUrl, tasks.pose?.modelUrl];
@@ -82,7 +85,8 @@ class FakeTracker implements Tracker {
     const hands = what.hands
       ? Array.from({ length: this.hands }, (_, i) => ({ ...fakeHand(150 + i * 300, 380), handedness: i ? 'Left' as const : 'Right' as const, score: 0.95 }))
       : [];
-    return { type: 'result', id: this.tracked, timestamp, taskTimestamp: timestamp, width: sequence.width, height: sequence.height, faces, hands, poses: [], taskMs: {}, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
+    const taskTimestamp = this.clock.next({ timestamp, still: what.still });
+    return { type: 'result', id: this.tracked, timestamp, taskTimestamp, width: sequence.width, height: sequence.height, faces, hands, poses: [], taskMs: {}, meanLuma: null, lightNormalized: false, inferenceMs: 1 };
   }
   dispose(): void {}
 }
@@ -347,6 +351,75 @@ describe('Session under a fake clock', () => {
     await run(clock, 2, 1000 / 60);
     expect(faceLog.frames.length).toBe(1);
     session.dispose();
+  });
+
+  it('reports the fit of each of a still photo\'s frames, so the last report is the final frame\'s; a video\'s at most 4 times a second', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    /** Which tracked frame each fit event came after. */
+    const reportedAt: number[] = [];
+    const { session, source: video } = makeSession(clock, tracker, ev, {
+      onFit: (d) => { ev.fits.push({ productId: d.productId, measures: { ...d.measures } }); reportedAt.push(tracker.tracked); },
+    });
+    await session.mount({ type: 'probe-face', id: 'f' }, (p) => p);
+    session.setHandOcclusion(false);
+    let frames = 15;
+    const photo: FrameSource = { kind: 'image', size: () => ({ width: 640, height: 480 }), grab: () => (frames-- > 0 ? Promise.resolve({} as ImageBitmap) : null) };
+    session.setSource(photo);
+    // The still's frames are tracked one per display frame, 16 ms apart on the wall clock.
+    await run(clock, 30, 1000 / 60);
+    expect(tracker.tracked).toBe(15);
+    // Every frame reports (500 ms apart on the task clock), the last one included: on the wall clock the
+    // 15 frames span 240 ms and only the first reported.
+    expect(reportedAt).toEqual(Array.from({ length: 15 }, (_, i) => i + 1));
+    // A video: 60 frames a second, fit events at most every 250 ms.
+    const before = ev.fits.length;
+    session.setSource(video);
+    await run(clock, 60, 1000 / 60);
+    expect(ev.fits.length - before).toBeGreaterThanOrEqual(3);
+    expect(ev.fits.length - before).toBeLessThanOrEqual(5);
+  });
+
+  it('restarts a face item\'s fit medians when the face scale in force moves: a median across two rulers reads neither', async () => {
+    // A probe whose one measure is a length through the face scale (100 mm of the canonical model).
+    registerItemType('probe-ruler', {
+      type: 'probe-ruler',
+      validate: (spec) => ({ type: 'probe-ruler', id: (spec as { id: string }).id, sizes: [{ id: 'one' }] }),
+      needs: () => ({ face: true }),
+      sizes: () => [{ id: 'one', label: 'one' }],
+      async create() {
+        const group = new Group();
+        return {
+          group,
+          async setSize() {},
+          update: (frame) => ({ matrix: frame.face ? new Matrix4() : null, ...(frame.face ? { fit: { measures: { length: 100 * frame.face.modelScale } } } : {}) }),
+          dispose() {},
+        };
+      },
+    });
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    let iris = 11.7;
+    const scales: number[] = [];
+    const { session, source } = makeSession(clock, tracker, ev, {
+      scale: () => ({ irisDiameterMm: iris, info: { source: 'iris', expectedError: 0.045 } }),
+      onFrame: (frame) => { if (frame.face) scales.push(frame.face.modelScale); },
+    });
+    await session.mount({ type: 'probe-ruler', id: 'r' }, (p) => p);
+    session.setHandOcclusion(false);
+    session.setSource(source);
+    await run(clock, 20, 1000 / 60);
+    // The shopper's iris is measured larger (a card, say): the face scale's running median moves towards
+    // 12.6 / 11.7 of what it was.
+    iris = 12.6;
+    await run(clock, 5, 1000 / 30);
+    // The host's latest report (fit events are spaced 250 ms apart and may predate the last frame).
+    const last = session.item('r')!.fit!.measures.length!;
+    // The report follows the new ruler (a median over the frames since), not the 15-frame median of the old one.
+    expect(last / (100 * scales.at(-1)!)).toBeCloseTo(1, 2);
+    expect(last / (100 * scales[15]!)).toBeGreaterThan(1.03);
   });
 
   it('a still photo is drawn when its scene changes and twice a second, not every display frame; a video every frame', async () => {
