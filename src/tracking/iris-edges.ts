@@ -15,6 +15,8 @@
  *    located to sub-pixel precision by a parabola through the three gradient samples around it. An edge
  *    counts only with enough contrast (sclera brighter than the iris by `minContrast` grey levels, and at
  *    least half the best step on that side): where a lid, lashes or a lid's shadow cover the sclera it fails.
+ *    Where the frame has colour, the pixels outside an edge must also be far less saturated than the skin
+ *    around the eye: on a smile's upper rows the bright side is eyelid skin beyond the lashes, not sclera.
  *    A blurred step (erf) fitted to the row samples across the edge gives the edge's blur width.
  * 3. A circle is fitted to the edge points of both sides (algebraic least squares, refitted without the
  *    points far from it): its centre need not be the landmark centre (often a pixel or two off). The
@@ -39,6 +41,11 @@ export interface EyeImage {
   width: number;
   height: number;
   data: ArrayLike<number>;
+  /**
+   * Colour saturation of the same pixels ((max - min) / max of R, G, B, as 0-255), when the caller has colour.
+   * It tells sclera (nearly white) from eyelid skin: see `scleraSaturation`.
+   */
+  saturation?: ArrayLike<number>;
   x0: number;
   y0: number;
 }
@@ -78,6 +85,16 @@ export interface IrisEdgeOptions {
    * would always exceed 0.22 R.
    */
   blurFloorPx?: number;
+  /**
+   * With `EyeImage.saturation`: an edge counts only where the pixels just outside it (1-2.5 px) are at most
+   * this fraction as saturated as the skin around the eye (the crop's pixels beyond 1.2 landmark radii above
+   * and below the centre). Sclera is nearly white; where the lids cover it, a row's bright side is the lid's
+   * skin, and the edge there is the lashes', wider than the iris: on a smile's narrow lid opening those
+   * rows fitted a circle 5-10 % large whose centre sat above the iris's.
+   */
+  scleraSaturation?: number;
+  /** Skin less saturated than this (0-255) does not tell sclera from skin (a grey image, pale skin under cool light): the test is off. */
+  minSkinSaturation?: number;
 }
 
 export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
@@ -94,6 +111,8 @@ export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
   maxResidualRel: 0.07,
   maxBlurRel: 0.22,
   blurFloorPx: 1,
+  scleraSaturation: 0.5,
+  minSkinSaturation: 40,
 };
 
 export type IrisEdgeFailure = 'outside' | 'rows' | 'residual' | 'landmarks' | 'blur';
@@ -233,14 +252,27 @@ function profile(img: EyeImage, origin: Vec2, axis: Vec2, span: number): Float64
   return out;
 }
 
+/** Mean of the profile samples from `from` to `to` px outward of t (NaN where none is on the image). */
+function meanAlong(p: Float64Array, span: number, t: number, outward: 1 | -1, from: number, to: number): number {
+  let sum = 0, count = 0;
+  for (let d = from; d <= to + 1e-9; d += STEP) {
+    const v = p[Math.round((t + outward * d + span) / STEP)];
+    if (v !== undefined && Number.isFinite(v)) { sum += v; count++; }
+  }
+  return count ? sum / count : NaN;
+}
+
 /**
  * The edge on one side: among the gradient values with the sign that means "brighter outside" in
  * [lo, hi] (t values), the one that is strongest after weighting by closeness to the landmark edge `prior`
  * (Gaussian, `sigma` px): a catchlight inside the iris or the lid beyond the sclera makes edges of the same
- * sign further away. Sub-pixel by a parabola through the gradient around that sample; null without enough
- * contrast.
+ * sign further away. Only candidates that `accept` (sclera outside, when colour tells) count. Sub-pixel by a
+ * parabola through the gradient around that sample; null without enough contrast.
  */
-function findEdge(p: Float64Array, span: number, lo: number, hi: number, outward: 1 | -1, minContrast: number, radius: number, prior: number, sigma: number): EdgeHit | null {
+function findEdge(
+  p: Float64Array, span: number, lo: number, hi: number, outward: 1 | -1, minContrast: number, radius: number, prior: number, sigma: number,
+  accept: (t: number) => boolean = () => true,
+): EdgeHit | null {
   const n = p.length;
   // [1 2 1] smoothing, then a central difference over +/- 1 px (two samples each way).
   const s = new Float64Array(n).fill(NaN);
@@ -256,7 +288,7 @@ function findEdge(p: Float64Array, span: number, lo: number, hi: number, outward
     if (!(v >= (g(i - 1) || 0) && v >= (g(i + 1) || 0))) continue;
     const d = (-span + i * STEP - prior) / sigma;
     const score = v * Math.exp(-0.5 * d * d);
-    if (score > bestScore) { bestScore = score; best = i; }
+    if (score > bestScore && accept(-span + i * STEP)) { bestScore = score; best = i; }
   }
   if (best < 0) return null;
   const gm = g(best - 1), g0 = g(best), gp = g(best + 1);
@@ -268,17 +300,8 @@ function findEdge(p: Float64Array, span: number, lo: number, hi: number, outward
   const t = -span + (best + offset) * STEP;
   // Contrast: mean intensity outside (sclera) minus inside (iris), 1-3 px from the edge, capped at a third
   // of the radius inside so the pupil does not count as iris on small irises.
-  const mean = (from: number, to: number) => {
-    let sum = 0, count = 0;
-    for (let d = from; d <= to + 1e-9; d += STEP) {
-      const i = Math.round((t + outward * d + span) / STEP);
-      const v = p[i];
-      if (v !== undefined && Number.isFinite(v)) { sum += v; count++; }
-    }
-    return count ? sum / count : NaN;
-  };
   const inner = Math.max(1.5, Math.min(3, radius * 0.3));
-  const contrast = mean(1, 3) - mean(-inner, -1);
+  const contrast = meanAlong(p, span, t, outward, 1, 3) - meanAlong(p, span, t, outward, -inner, -1);
   if (!(contrast >= minContrast)) return null;
   // Blur width from a model fit over the iris ring inside (up to 0.35 radii: the pupil starts about
   // 0.5-0.6 radii in) and the sclera outside (up to 0.6 radii or 4 px).
@@ -298,9 +321,23 @@ function findEdge(p: Float64Array, span: number, lo: number, hi: number, outward
  * wide, RMS residual 0.3 px, against 0.08 px and the right size with the band 1.3 px lower). The band is
  * therefore placed three times, around the landmark centre and +/- `bandShift` radii across the axis, and the
  * trusted fit with the smallest residual (relative to its radius) is kept.
+ *
+ * With colour (`img.saturation`) only edges with sclera outside them count (`scleraSaturation`). Where that
+ * leaves too few rows for a trusted fit, the eye is fitted on grey alone, as without colour: refusing it
+ * would leave the face's scale to the other eye alone, and one eye carries the head pose's depth error
+ * (the two eyes' errors are opposite and cancel in their mean; docs/scale.md).
  */
 export function fitIrisEdges(img: EyeImage, iris: IrisInput, options: IrisEdgeOptions = {}): IrisEdgeFit {
   const o = { ...IRIS_EDGE_DEFAULTS, ...options };
+  if (!img.saturation) return fitBands(img, iris, o);
+  const checked = fitBands(img, iris, o);
+  if (checked.ok) return checked;
+  const { saturation: _colour, ...grey } = img;
+  return fitBands(grey, iris, o);
+}
+
+/** The fit at the three band heights (see fitIrisEdges). */
+function fitBands(img: EyeImage, iris: IrisInput, o: Required<IrisEdgeOptions>): IrisEdgeFit {
   const norm = Math.hypot(iris.axis.x, iris.axis.y) || 1;
   const nrm = { x: -iris.axis.y / norm, y: iris.axis.x / norm };
   const r0 = Math.abs((iris.edgeB.x - iris.edgeA.x) * iris.axis.x + (iris.edgeB.y - iris.edgeA.y) * iris.axis.y) / norm / 2;
@@ -320,6 +357,25 @@ export function fitIrisEdges(img: EyeImage, iris: IrisInput, options: IrisEdgeOp
     if (!best.ok || rel(fit) < rel(best)) best = fit;
   }
   return best;
+}
+
+/**
+ * Median saturation of the crop's pixels more than `beyond` px above or below the line through `centre`
+ * along the axis (`nrm` its unit normal): the lids' skin around the eye. NaN without saturation or pixels.
+ */
+function skinSaturation(img: EyeImage, centre: Vec2, nrm: Vec2, beyond: number): number {
+  const sat = img.saturation;
+  if (!sat) return NaN;
+  const values: number[] = [];
+  for (let j = 0; j < img.height; j++) {
+    for (let i = 0; i < img.width; i++) {
+      const across = (img.x0 + i - centre.x) * nrm.x + (img.y0 + j - centre.y) * nrm.y;
+      if (Math.abs(across) > beyond) values.push(sat[j * img.width + i]!);
+    }
+  }
+  if (!values.length) return NaN;
+  values.sort((a, b) => a - b);
+  return values[values.length >> 1]!;
 }
 
 function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptions = {}): IrisEdgeFit {
@@ -343,6 +399,10 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const span = 1.6 * r0 + 3;
   const w = o.window * r0 + 0.75;
   const sigma = 0.2 * r0 + 0.5;
+  // Sclera or skin beside an edge (see `scleraSaturation`): the limit on the outside's saturation, when the
+  // skin around the eye is saturated enough to tell them apart.
+  const skin = skinSaturation(img, c, nrm, 1.2 * r0);
+  const maxOutsideSaturation = img.saturation && skin >= o.minSkinSaturation ? o.scleraSaturation * skin : Infinity;
   // Edge points (t along the axis, v across it, relative to the landmark centre) per side.
   let points: { t: number; v: number; side: -1 | 1; contrast: number; width: number }[] = [];
   let offImage = 0;
@@ -354,8 +414,11 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
     if (!within(left - w - 3) || !within(right + w + 3)) { offImage++; continue; }
     // Where the landmarks' circle crosses this row.
     const half = Math.sqrt(Math.max(0, r0 * r0 - v * v));
-    const l = findEdge(p, span, mid0 - half - w, Math.min(mid0 - half + w, mid0 - 0.4 * r0), -1, o.minContrast, r0, mid0 - half, sigma);
-    const r = findEdge(p, span, Math.max(mid0 + half - w, mid0 + 0.4 * r0), mid0 + half + w, 1, o.minContrast, r0, mid0 + half, sigma);
+    // With colour, an edge candidate counts only with sclera outside it (1-2.5 px out).
+    const sp = maxOutsideSaturation < Infinity ? profile({ ...img, data: img.saturation! }, origin, u, span) : null;
+    const onSclera = (outward: 1 | -1) => (t: number) => !sp || meanAlong(sp, span, t, outward, 1, 2.5) <= maxOutsideSaturation;
+    const l = findEdge(p, span, mid0 - half - w, Math.min(mid0 - half + w, mid0 - 0.4 * r0), -1, o.minContrast, r0, mid0 - half, sigma, onSclera(-1));
+    const r = findEdge(p, span, Math.max(mid0 + half - w, mid0 + 0.4 * r0), mid0 + half + w, 1, o.minContrast, r0, mid0 + half, sigma, onSclera(1));
     if (l) points.push({ t: l.t, v, side: -1, contrast: l.contrast, width: l.width });
     if (r) points.push({ t: r.t, v, side: 1, contrast: r.contrast, width: r.width });
   }
@@ -492,6 +555,28 @@ export function greyOf(rgba: ArrayLike<number>, stride: number, bx: number, by: 
   return out;
 }
 
+/** The pixels of an eye box that `fitIrisEdges` reads: grey, and the colour saturation where there is colour. */
+export interface EyePixels {
+  grey: ArrayLike<number>;
+  saturation?: ArrayLike<number>;
+}
+
+/** Grey (Rec. 601) and saturation ((max - min) / max, 0-255) of an RGBA block, as `greyOf` reads it. */
+export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number): { grey: Uint8Array; saturation: Uint8Array } {
+  const grey = new Uint8Array(width * height);
+  const saturation = new Uint8Array(width * height);
+  for (let y = 0; y < height; y++) {
+    let o = ((by + y) * stride + bx) * 4;
+    for (let x = 0; x < width; x++, o += 4) {
+      const r = rgba[o]!, g = rgba[o + 1]!, b = rgba[o + 2]!;
+      const max = Math.max(r, g, b), min = Math.min(r, g, b);
+      grey[y * width + x] = Math.round(0.299 * r + 0.587 * g + 0.114 * b);
+      saturation[y * width + x] = max > 0 ? Math.round((255 * (max - min)) / max) : 0;
+    }
+  }
+  return { grey, saturation };
+}
+
 /** Both irises of a 478-point face (x, y interleaved with z: 3 numbers a landmark, image pixels). */
 export interface FaceIrisEdges {
   right: IrisEdgeFit;
@@ -517,15 +602,15 @@ export function irisInputs(landmarks: ArrayLike<number>): { right: IrisInput; le
 }
 
 /**
- * Fits both irises of one face. `read(box)` returns the grey pixels of a frame box (row-major, box.width
- * wide); `centreOffset` is where pixel (i, j)'s centre lies in landmark coordinates minus (i, j) (0.5 for
+ * Fits both irises of one face. `read(box)` returns the pixels of a frame box (row-major, box.width
+ * wide): grey, with their saturation where the frame has colour; `centreOffset` is where pixel (i, j)'s centre lies in landmark coordinates minus (i, j) (0.5 for
  * MediaPipe's normalised x * width).
  */
 export function fitFaceIrises(
   landmarks: ArrayLike<number>,
   frameWidth: number,
   frameHeight: number,
-  read: (box: { x: number; y: number; width: number; height: number }) => ArrayLike<number> | null,
+  read: (box: { x: number; y: number; width: number; height: number }) => EyePixels | null,
   centreOffset = 0.5,
   options: IrisEdgeOptions = {},
   now: () => number = () => (typeof performance !== 'undefined' ? performance.now() : Date.now()),
@@ -535,9 +620,10 @@ export function fitFaceIrises(
   const one = (iris: IrisInput): IrisEdgeFit => {
     const r = Math.hypot(iris.edgeA.x - iris.edgeB.x, iris.edgeA.y - iris.edgeB.y) / 2;
     const box = eyeCropBox(iris.centre, r, frameWidth, frameHeight);
-    const data = box.width > 2 && box.height > 2 ? read(box) : null;
-    if (!data) return fitIrisEdges({ width: 0, height: 0, data: [], x0: 0, y0: 0 }, iris, options);
-    return fitIrisEdges({ width: box.width, height: box.height, data, x0: box.x + centreOffset, y0: box.y + centreOffset }, iris, options);
+    const pixels = box.width > 2 && box.height > 2 ? read(box) : null;
+    if (!pixels) return fitIrisEdges({ width: 0, height: 0, data: [], x0: 0, y0: 0 }, iris, options);
+    const { grey: data, saturation } = pixels;
+    return fitIrisEdges({ width: box.width, height: box.height, data, ...(saturation ? { saturation } : {}), x0: box.x + centreOffset, y0: box.y + centreOffset }, iris, options);
   };
   const right = one(inputs.right);
   const left = one(inputs.left);

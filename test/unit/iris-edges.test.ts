@@ -27,6 +27,12 @@ interface EyeSpec {
   blur?: number;
   /** Gaussian blur sigma in px (0: none), applied after the box blur: optics, focus and resampling. */
   gaussian?: number;
+  /**
+   * A smile's upper rows: above `above` (offset from cy, px, y down) no sclera shows beside the iris, but
+   * lashes (grey `lash`) out to `lashTo` px from the centre along the axis, and the lid's skin beyond.
+   */
+  lidRows?: { above: number; lashTo: number };
+  lash?: number;
 }
 
 function drawEye(s: EyeSpec): EyeImage {
@@ -44,6 +50,7 @@ function drawEye(s: EyeSpec): EyeImage {
     const insideOpening = Math.abs(u) < halfOpening && v > top && v < bottom;
     if (!insideOpening) return s.skin ?? 150;
     const r = Math.hypot(u, v);
+    if (s.lidRows && v < s.lidRows.above && r >= s.R) return Math.abs(u) < s.lidRows.lashTo ? s.lash ?? 40 : s.skin ?? 150;
     if (r < 0.4 * s.R) return s.pupil ?? 15;
     if (r < s.R) return s.iris ?? 70;
     return s.sclera ?? 215;
@@ -229,6 +236,25 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     expect(Math.abs(fit.diameter / (2 * eye.R) - 1)).toBeLessThan(0.03);
   });
 
+  it('tells sclera from eyelid skin by colour: lashes wider than the iris on a smile\'s upper rows do not widen it', () => {
+    // A smile: on the rows above 0.1 R over the centre no sclera shows, lashes reach 1.15 R out and the lid's
+    // skin begins there; the bright side of those rows is skin, and their edges are the lashes'.
+    const eye: EyeSpec = { cx: 40.3, cy: 30.6, R: 10, upper: -6, lower: 6, lidRows: { above: -1, lashTo: 11.5 }, lash: 45, gaussian: 0.8 };
+    const grey = drawEye(eye);
+    // The same geometry in saturation: skin and lashes as saturated as skin, sclera nearly white.
+    const saturation = drawEye({ ...eye, skin: 110, lash: 100, sclera: 25, iris: 60, pupil: 60 }).data;
+    const lm = input(eye, { dy: -1.5, scale: 1.08 });
+    const plain = fitIrisEdges(grey, lm);
+    const checked = fitIrisEdges({ ...grey, saturation }, lm);
+    expect(checked.ok).toBe(true);
+    expect(Math.abs(checked.diameter / (2 * eye.R) - 1)).toBeLessThan(0.03);
+    // Without colour the lashes' edges widen it (or the fit is refused): the test above can fail.
+    expect(plain.ok && plain.diameter / (2 * eye.R) - 1 > 0.1).toBe(true);
+    // Where the skin is not saturated (a grey image), the test is off and the result is the grey fit's.
+    const flat = fitIrisEdges({ ...grey, saturation: new Uint8Array(grey.data.length).fill(10) }, lm);
+    expect(flat.diameter).toBe(plain.diameter);
+  });
+
   it('refuses a squint whose lids cover the centre band (falls back to the landmarks)', () => {
     const eye: EyeSpec = { cx: 40.3, cy: 30.6, R: 11.0, upper: -0.02 * 11, lower: 0.05 * 11 };
     const fit = fitIrisEdges(drawEye(eye), input(eye));
@@ -286,7 +312,7 @@ describe('fitFaceIrises: both eyes from packed landmarks and an RGBA frame', () 
     put(468, right.cx + 0.7, right.cy); put(469, right.cx + 0.7 + 10.2 * ux, right.cy + 10.2 * uy); put(471, right.cx + 0.7 - 10.2 * ux, right.cy - 10.2 * uy);
     put(473, left.cx - 0.4, left.cy); put(474, left.cx - 0.4 + 10.2 * ux, left.cy + 10.2 * uy); put(476, left.cx - 0.4 - 10.2 * ux, left.cy - 10.2 * uy);
     let reads = 0;
-    const fits = fitFaceIrises(lm, W, H, (box) => { reads++; return greyOf(rgba, W, box.x, box.y, box.width, box.height); });
+    const fits = fitFaceIrises(lm, W, H, (box) => { reads++; return { grey: greyOf(rgba, W, box.x, box.y, box.width, box.height) }; });
     expect(reads).toBe(2);
     for (const [fit, eye] of [[fits.right, right], [fits.left, left]] as const) {
       expect(fit.ok).toBe(true);

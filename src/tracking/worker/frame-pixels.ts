@@ -4,7 +4,7 @@
  * Canvases are reused from frame to frame.
  */
 import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../light.js';
-import { greyOf } from '../iris-edges.js';
+import { eyePixelsOf, type EyePixels } from '../iris-edges.js';
 import type { LightNormalization } from '../protocol.js';
 
 let canvas: OffscreenCanvas | null = null;
@@ -71,12 +71,12 @@ export class FramePixels {
   }
 
   /**
-   * Grey pixels of a frame box for the iris edge fit: from the frame's pixels when they have been read
+   * Grey and saturation pixels of a frame box for the iris edge fit: from the frame's pixels when they have been read
    * anyway (light normalisation), else by drawing only that box of the bitmap to a small canvas.
    */
-  eyePixels(box: { x: number; y: number; width: number; height: number }): Uint8Array | null {
+  eyePixels(box: { x: number; y: number; width: number; height: number }): EyePixels | null {
     const source = this.source;
-    if (source instanceof ImageData) return greyOf(source.data, source.width, box.x, box.y, box.width, box.height);
+    if (source instanceof ImageData) return eyePixelsOf(source.data, source.width, box.x, box.y, box.width, box.height);
     if (!eyeContext) eyeContext = new OffscreenCanvas(box.width, box.height).getContext('2d', { willReadFrequently: true });
     if (!eyeContext) return null;
     const c = eyeContext.canvas;
@@ -85,7 +85,7 @@ export class FramePixels {
       c.height = Math.max(c.height, box.height);
     }
     eyeContext.drawImage(source, box.x, box.y, box.width, box.height, 0, 0, box.width, box.height);
-    return greyOf(eyeContext.getImageData(0, 0, box.width, box.height).data, box.width, 0, 0, box.width, box.height);
+    return eyePixelsOf(eyeContext.getImageData(0, 0, box.width, box.height).data, box.width, 0, 0, box.width, box.height);
   }
 }
 
