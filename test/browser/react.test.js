@@ -8,6 +8,22 @@ import { drawnOverEyes, until } from './helpers/pages.js';
 
 const PHOTO = '/assets/media/faces/face_frontal_obama_pd.jpg';
 
+/**
+ * The drawn glasses with their temples (parts named temple-*) hidden: on a face wider than the frame the
+ * temples splay out to the sides of the head, and the widest drawn point is theirs, the same for either size.
+ */
+function frontOverEyes(viewer) {
+  const temples = [];
+  viewer.stage.root.traverse((o) => { if (o.name.startsWith('temple-') && o.visible) temples.push(o); });
+  temples.forEach((t) => (t.visible = false));
+  try {
+    return drawnOverEyes(viewer);
+  } finally {
+    temples.forEach((t) => (t.visible = true));
+    viewer.stage.render();
+  }
+}
+
 async function tryOnPage(variant, major) {
   const iframe = document.createElement('iframe');
   iframe.style.cssText = 'width: 520px; height: 900px; border: 0';
@@ -39,7 +55,7 @@ async function tryOnPage(variant, major) {
     await until(`${variant}: onSizeChange marks 50`, () => buttons[0].getAttribute('aria-checked') === 'true', 90000);
     assert(viewer.size === '50' && viewer.product?.id === 'round-tortoise', `${variant}: mounted at 50 (${viewer.product?.id} ${viewer.size})`);
     await new Promise((r) => setTimeout(r, 1500)); // the photo's 15 tracked frames
-    const small = drawnOverEyes(viewer);
+    const small = frontOverEyes(viewer);
     assert(small.n > 500 && small.off < small.eyeGap * 0.5, `${variant}: glasses over the eyes (${small.n} pixels, ${small.off.toFixed(1)} px off, eye gap ${small.eyeGap.toFixed(1)} px)`);
 
     // The app's other size: state -> size prop (wrapper) or setSize() on the ref (JSX) -> tryon-size-change.
@@ -47,7 +63,7 @@ async function tryOnPage(variant, major) {
     await until(`${variant}: onFit for size 54`, () => /^size 54: frame 140 mm/.test(text('[data-fit]')), 90000);
     assert(viewer.size === '54' && buttons[1].getAttribute('aria-checked') === 'true' && buttons[0].getAttribute('aria-checked') === 'false', `${variant}: size 54 selected (viewer ${viewer.size})`);
     await new Promise((r) => setTimeout(r, 1500));
-    const large = drawnOverEyes(viewer);
+    const large = frontOverEyes(viewer);
     const ratio = large.width / small.width;
     console.log(`${variant} (${text('[data-react-version]')}): 50 -> ${small.width.toFixed(1)} px wide (${small.n} px), 54 -> ${large.width.toFixed(1)} px wide; ratio ${ratio.toFixed(3)} (frames 140 / 132 = ${(140 / 132).toFixed(3)}); ${text('[data-fit]')}`);
     assert(ratio > 1.02 && ratio < 1.1, `${variant}: the 54 frame is drawn wider than the 50 (${ratio.toFixed(3)})`);
