@@ -255,15 +255,17 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
   });
 
   // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: the pixel
-  // median. Not met, printed against the targets and guarded at the level reached so they cannot regress
-  // unseen (tighten the guards when the iris measure reaches the targets):
-  // - the camera median, 2.01 % since a still's pose filter runs on the task clock (before, the filter's
-  //   wall-clock lag mixed a still's first, unsettled frames into its pose, and one render read 2 % less);
-  // - the worst case and the PD (Obama's 14-15 px irises under a smile's narrow lid opening, docs/scale.md).
-  // The renders' widths are the same from run to run now (the landmarks and the pose filter are on the
-  // still clock); the PD read varies by about 0.2 mm.
+  // median (1.41 %). Not met, printed against the targets and guarded a little above the level reached so
+  // they cannot regress unseen (tighten the guards when the iris measure reaches the targets):
+  // - the camera median, 2.03 % (it read 1.63 % while a still's pose filter ran on the wall clock, whose lag
+  //   mixed a still's first, unsettled frames into one render's pose);
+  // - the worst case, 5.6 % / 6.0 %, and the PD, worst 3.7 mm (Obama's 14-15 px irises under a smile's narrow
+  //   lid opening, where one eye is often unmeasurable and the other carries the flat render's yaw bias:
+  //   docs/scale.md).
+  // Every figure is the same from run to run: a still's landmarks, pose filter and fit reports are on the
+  // tracker's still clock.
   const TARGET = { median: 2, worst: 5, pdMm: 1.5 };
-  const GUARD = { median: 2.5, within5Missing: 3, worst: 25, pdMmBusiness: 3, pdMm: 12 };
+  const GUARD = { median: 2.5, within5Missing: 2, worst: 8, pdMmBusiness: 2.5, pdMm: 5 };
 
   it('draws the frame within 2 % median of the predicted width (pixels; camera median and worst case guarded)', () => {
     assert(rows.length === 18, `all renders measured (${rows.length})`);
