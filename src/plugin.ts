@@ -23,8 +23,8 @@ export { holdModel } from './render/hold-model.js';
 export { applyMat3, axisAngle, identity3, mat3FromQuaternion, mulMat3, quaternionFromMat3, rodrigues, rotationFromRows, transpose3 } from './math/rotation.js';
 export type { Mat3 } from './math/rotation.js';
 export { backProject, projectPoint } from './math/camera.js';
-// The canonical face (MediaPipe's average face, mm) and its named landmarks, for face anchors.
-export { canonicalFace, FACE } from './tracking/canonical-face.js';
+// The canonical face (MediaPipe's average face, mm), its named landmarks for face anchors, and the head's yaw.
+export { canonicalFace, FACE, headYawDeg } from './tracking/canonical-face.js';
 
 /**
  * The canonical face mesh's 898 triangles, 3 indices each into the 468 canonical vertices (counter-clockwise

@@ -24,6 +24,16 @@ export const FACE = {
   leftIris: [474, 476, 475, 477] as const,
 } as const;
 
+/**
+ * The head's yaw in degrees under a camera-frame rotation of the canonical face (`FaceState.pose.rotation`,
+ * row-major): 0 facing the camera; the sign follows the rotation about the camera's y axis (down in OpenCV).
+ */
+export function headYawDeg(rotation: ArrayLike<number>): number {
+  // The face's forward axis (model +z, out of the face) in the camera frame is the rotation's third column;
+  // facing the camera it is (0, 0, -1).
+  return (Math.atan2(rotation[2]!, -rotation[8]!) * 180) / Math.PI;
+}
+
 /** Iris diameter of the canonical model, mm. */
 export const CANONICAL_IRIS_MM = 12;
 /** Horizontal visible iris diameter of adults, mm (mean, SD 0.5 mm). */

@@ -19,7 +19,7 @@ import { backProject } from '../math/camera.js';
 import { OneEuroFilter, type OneEuroOptions } from '../math/one-euro.js';
 import { applyMat3, mat3FromQuaternion, quaternionFromMat3 } from '../math/rotation.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
-import { FACE, canonicalFace } from './canonical-face.js';
+import { FACE, canonicalFace, headYawDeg } from './canonical-face.js';
 import { FaceScaleEstimator, estimateFacePose, faceScaleFromIris, facePoints, type IrisEdgePoints, type IrisSource } from './face-pose.js';
 import type { IrisEdgeFit } from './iris-edges.js';
 
@@ -47,12 +47,6 @@ class ScaleMedians {
     this.all.reset();
     this.frontal.reset();
   }
-}
-
-/** The head's yaw in degrees under a camera-frame rotation of the canonical face (0 facing the camera). */
-export function headYawDeg(rotation: readonly number[]): number {
-  // The face's forward axis (model +z) in the camera frame is the rotation's third column.
-  return (Math.atan2(rotation[2]!, -rotation[8]!) * 180) / Math.PI;
 }
 
 export interface FaceStateOptions {

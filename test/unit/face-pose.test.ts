@@ -5,7 +5,8 @@ import { applyMat3, mulMat3, rodrigues } from '../../src/math/rotation.js';
 import type { Intrinsics, Pose, Vec2 } from '../../src/math/types.js';
 import { canonicalFace, FACE } from '../../src/tracking/canonical-face.js';
 import { estimateFacePose, faceScaleFromIris, FaceScaleEstimator, metricPose, type IrisEdgePoints } from '../../src/tracking/face-pose.js';
-import { FaceStateBuilder, FRONTAL_YAW_DEG, headYawDeg } from '../../src/tracking/face-state.js';
+import { FaceStateBuilder, FRONTAL_YAW_DEG } from '../../src/tracking/face-state.js';
+import { headYawDeg } from '../../src/tracking/canonical-face.js';
 import type { IrisEdgeFit } from '../../src/tracking/iris-edges.js';
 
 const K: Intrinsics = { fx: 1000, fy: 1000, cx: 650, cy: 355, width: 1280, height: 720 };

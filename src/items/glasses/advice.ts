@@ -10,7 +10,7 @@
  * ANSUR II is 138.2 mm (men 142.6, women 133.8, the mean of the two). The silhouette is mapped to the
  * breadth by that ratio (0.902).
  */
-import { FACE, applyMat3, backProject, canonicalFace, transpose3, type FaceState, type FitVerdict, type FrameState, type Intrinsics, type Vec3 } from '../../plugin.js';
+import { FACE, applyMat3, backProject, canonicalFace, headYawDeg, transpose3, type FaceState, type FitVerdict, type FrameState, type Intrinsics, type Vec3 } from '../../plugin.js';
 import type { GlassesSize } from './spec.js';
 
 export type { FitVerdict } from '../../plugin.js';
@@ -80,12 +80,6 @@ export interface GlassesFitReport {
   scaleSource: string;
 }
 
-/** Yaw of the head in degrees from its rotation: the face's forward axis against the direction to the camera. */
-function yawDeg(face: FaceState): number {
-  const fwd = applyMat3(face.pose.rotation, { x: 0, y: 0, z: 1 });
-  return (Math.atan2(fwd.x, -fwd.z) * 180) / Math.PI;
-}
-
 /**
  * Face width and pupillary distance from the observed landmarks. The contour points are back-projected
  * at the model's depth for them (they lie about 6 cm behind the irises: perspective makes them look
@@ -101,7 +95,7 @@ export function measureFace(face: FaceState, k: Intrinsics, options: { scaleErro
   };
   const right = headX(FACE.rightCheekContour);
   const left = headX(FACE.leftCheekContour);
-  const yaw = yawDeg(face);
+  const yaw = headYawDeg(face.pose.rotation);
   const silhouetteWidth = left.x - right.x;
   const faceWidth = silhouetteWidth * bizygomaticPerSilhouette();
   const pd = Math.hypot(face.irisLeft.x - face.irisRight.x, face.irisLeft.y - face.irisRight.y, face.irisLeft.z - face.irisRight.z);

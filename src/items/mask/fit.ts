@@ -8,7 +8,7 @@
  * (the M mask, 175 mm, fits the average face). A mask narrower than that by more than the tolerance is
  * `small` (its sides stop short on the cheeks and it gapes), wider is `large`.
  */
-import { FACE, type FaceState, type FitVerdict, type FrameState, type Intrinsics } from '../../plugin.js';
+import { FACE, headYawDeg, type FaceState, type FitVerdict, type FrameState, type Intrinsics } from '../../plugin.js';
 import { CANONICAL_FACE_BREADTH, WIDTH_PER_FACE_BREADTH, type MaskSize } from './spec.js';
 
 /** Half the step between the standard sizes (15 mm), mm of mask width: within it a size fits. */
@@ -24,9 +24,7 @@ export const PRIOR_FOCAL_LOG_SD = 0.3;
 
 /** Head yaw from the pose, degrees (0 facing the camera). */
 export function yawDeg(face: Readonly<FaceState>): number {
-  const r = face.pose.rotation;
-  // The face's +z axis in the camera frame is R's third column; facing the camera it is (0, 0, -1).
-  return (Math.atan2(r[2]!, -r[8]!) * 180) / Math.PI;
+  return headYawDeg(face.pose.rotation);
 }
 
 /** The face breadth at the ears (234 to 454), mm, or null when the head is turned too far to measure it. */
