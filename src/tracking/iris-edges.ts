@@ -545,23 +545,16 @@ export function eyeCropBox(centre: Vec2, landmarkRadius: number, frameWidth: num
   return { x, y, width: Math.max(0, Math.min(frameWidth, Math.floor(centre.x) + half + 1) - x), height: Math.max(0, Math.min(frameHeight, Math.floor(centre.y) + half + 1) - y) };
 }
 
-/** Rec. 601 grey of an RGBA block (`rgba` is `stride` pixels wide; the block starts at (bx, by) in it). */
-export function greyOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number): Uint8Array {
-  const out = new Uint8Array(width * height);
-  for (let y = 0; y < height; y++) {
-    let o = ((by + y) * stride + bx) * 4;
-    for (let x = 0; x < width; x++, o += 4) out[y * width + x] = Math.round(0.299 * rgba[o]! + 0.587 * rgba[o + 1]! + 0.114 * rgba[o + 2]!);
-  }
-  return out;
-}
-
 /** The pixels of an eye box that `fitIrisEdges` reads: grey, and the colour saturation where there is colour. */
 export interface EyePixels {
   grey: ArrayLike<number>;
   saturation?: ArrayLike<number>;
 }
 
-/** Grey (Rec. 601) and saturation ((max - min) / max, 0-255) of an RGBA block, as `greyOf` reads it. */
+/**
+ * Rec. 601 grey and saturation ((max - min) / max, 0-255) of an RGBA block (`rgba` is `stride` pixels wide;
+ * the block starts at (bx, by) in it).
+ */
 export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number): { grey: Uint8Array; saturation: Uint8Array } {
   const grey = new Uint8Array(width * height);
   const saturation = new Uint8Array(width * height);

@@ -1,4 +1,4 @@
-import { eyeCropBox, fitFaceIrises, fitIrisEdges, greyOf, type EyeImage, type IrisInput } from '../../src/tracking/iris-edges.js';
+import { eyeCropBox, eyePixelsOf, fitFaceIrises, fitIrisEdges, type EyeImage, type IrisInput } from '../../src/tracking/iris-edges.js';
 
 /**
  * A synthetic eye, drawn by area sampling (8 x 8 sub-samples a pixel): skin, an almond-shaped opening
@@ -312,7 +312,7 @@ describe('fitFaceIrises: both eyes from packed landmarks and an RGBA frame', () 
     put(468, right.cx + 0.7, right.cy); put(469, right.cx + 0.7 + 10.2 * ux, right.cy + 10.2 * uy); put(471, right.cx + 0.7 - 10.2 * ux, right.cy - 10.2 * uy);
     put(473, left.cx - 0.4, left.cy); put(474, left.cx - 0.4 + 10.2 * ux, left.cy + 10.2 * uy); put(476, left.cx - 0.4 - 10.2 * ux, left.cy - 10.2 * uy);
     let reads = 0;
-    const fits = fitFaceIrises(lm, W, H, (box) => { reads++; return { grey: greyOf(rgba, W, box.x, box.y, box.width, box.height) }; });
+    const fits = fitFaceIrises(lm, W, H, (box) => { reads++; return { grey: eyePixelsOf(rgba, W, box.x, box.y, box.width, box.height).grey }; });
     expect(reads).toBe(2);
     for (const [fit, eye] of [[fits.right, right], [fits.left, left]] as const) {
       expect(fit.ok).toBe(true);
