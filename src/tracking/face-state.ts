@@ -8,6 +8,12 @@
  * separate medians: once a few eyes have been measured on the image, the landmark values no longer count
  * (MediaPipe's horizontal iris reads several per cent wide on some faces, docs/scale.md).
  *
+ * Both eyes of one frame are one measure. Their mean is what counts, not each eye: the pose's error (a yaw a
+ * few degrees off, or a flat photo read as barely turned) puts one eye nearer than the model and the other
+ * farther, so the two eyes' scales err in opposite directions (5 % each on a photo turned 20 degrees) and
+ * only their mean cancels it. A median over single eyes of such frames lands on whichever eye has the more
+ * samples. Once a few frames have both eyes measured on the image, frames with one eye no longer count.
+ *
  * Frontal frames are the better ruler: a shopper who turns the head to see the side of a frame keeps
  * looking at the screen, so the eyes turn back towards the camera and the iris is not foreshortened by
  * the head's yaw as the model assumes (1 / cos(yaw) - 1: 3.5 % large at 15 degrees, 41 % at 45). Once
@@ -31,21 +37,56 @@ export const FRONTAL_YAW_DEG = 15;
 /** Frontal eye measurements (two a frame) needed before turned frames stop counting. */
 const MIN_FRONTAL_SAMPLES = 6;
 
-/** Per-eye face scales of one iris source: every frame's, and the frontal frames' alone. */
-class ScaleMedians {
-  readonly all = new FaceScaleEstimator(90);
-  readonly frontal = new FaceScaleEstimator(90);
+/** Frames with both eyes measured from one source before their medians replace the single-eye median. */
+const MIN_PAIR_FRAMES = 3;
+
+/** A median of face scales over every frame's measures and over the frontal frames' alone. */
+class FrontalMedian {
+  readonly all: FaceScaleEstimator;
+  readonly frontal: FaceScaleEstimator;
+  constructor(window: number, private readonly minFrontal: number) {
+    this.all = new FaceScaleEstimator(window);
+    this.frontal = new FaceScaleEstimator(window);
+  }
   add(value: number, frontal: boolean): void {
     this.all.add(value);
     if (frontal) this.frontal.add(value);
   }
-  /** The frontal median once it has enough eyes, else every frame's. */
+  /** The frontal median once it has enough measures, else every frame's. */
   get inForce(): FaceScaleEstimator {
-    return this.frontal.count >= MIN_FRONTAL_SAMPLES ? this.frontal : this.all;
+    return this.frontal.count >= this.minFrontal ? this.frontal : this.all;
   }
   reset(): void {
     this.all.reset();
     this.frontal.reset();
+  }
+}
+
+/** Face scales of one iris source: per eye, and per frame whose two eyes both came from this source. */
+class ScaleMedians {
+  /** Every eye on its own (two a frame at most). */
+  readonly eyes = new FrontalMedian(90, MIN_FRONTAL_SAMPLES);
+  /** The mean of both eyes, one a frame: the pose's depth error between the eyes cancels in it. */
+  readonly pairs = new FrontalMedian(45, MIN_FRONTAL_SAMPLES / 2);
+  add(eyes: readonly number[], frontal: boolean): void {
+    for (const value of eyes) this.eyes.add(value, frontal);
+    if (eyes.length === 2) this.pairs.add((eyes[0]! + eyes[1]!) / 2, frontal);
+  }
+  /** The pairs' median once enough frames had both eyes, else the single eyes'. */
+  get inForce(): FrontalMedian {
+    return this.pairs.all.count >= MIN_PAIR_FRAMES ? this.pairs : this.eyes;
+  }
+  /** Eye measurements behind the median in force (a pair counts two). */
+  get samples(): number {
+    const m = this.inForce;
+    return m.inForce.count * (m === this.pairs ? 2 : 1);
+  }
+  get count(): number {
+    return this.eyes.all.count;
+  }
+  reset(): void {
+    this.eyes.reset();
+    this.pairs.reset();
   }
 }
 
@@ -55,7 +96,7 @@ export interface FaceStateOptions {
 
 export class FaceStateBuilder {
   private readonly filter: OneEuroFilter;
-  /** Per-eye face scales from image edges, and from landmarks (45 frames of two eyes each). */
+  /** Face scales from image edges, and from landmarks. */
   private readonly edgeScale = new ScaleMedians();
   private readonly landmarkScale = new ScaleMedians();
   private source: IrisSource = 'landmarks';
@@ -92,11 +133,11 @@ export class FaceStateBuilder {
     const estimate = estimateFacePose(landmarks, k, this.previous ?? undefined, edges);
     this.previous = estimate.canonicalPose;
     const frontal = Math.abs(headYawDeg(estimate.canonicalPose.rotation)) <= FRONTAL_YAW_DEG;
-    for (const eye of estimate.eyes) {
-      if (eye.rejected) continue;
-      (eye.source === 'edges' ? this.edgeScale : this.landmarkScale).add(faceScaleFromIris(eye.irisScale, irisDiameterMm), frontal);
-    }
-    this.source = this.edgeScale.all.count >= MIN_EDGE_SAMPLES ? 'edges' : 'landmarks';
+    const measured = (source: IrisSource) =>
+      estimate.eyes.filter((eye) => !eye.rejected && eye.source === source).map((eye) => faceScaleFromIris(eye.irisScale, irisDiameterMm));
+    this.edgeScale.add(measured('edges'), frontal);
+    this.landmarkScale.add(measured('landmarks'), frontal);
+    this.source = this.edgeScale.count >= MIN_EDGE_SAMPLES ? 'edges' : 'landmarks';
     const faceScale = this.scaleMedian.current();
     const t = estimate.canonicalPose.translation;
     let q = quaternionFromMat3(estimate.canonicalPose.rotation);
@@ -130,18 +171,28 @@ export class FaceStateBuilder {
     };
   }
 
-  private get scaleMedian(): FaceScaleEstimator {
-    return (this.source === 'edges' ? this.edgeScale : this.landmarkScale).inForce;
+  private get scaleMedians(): ScaleMedians {
+    return this.source === 'edges' ? this.edgeScale : this.landmarkScale;
   }
 
-  /** How many eye measurements the face scale median in force is built on (two per frame). */
+  private get scaleMedian(): FaceScaleEstimator {
+    return this.scaleMedians.inForce.inForce;
+  }
+
+  /** How many eye measurements the face scale median in force is built on (a frame with both eyes counts two). */
   get scaleSamples(): number {
-    return this.scaleMedian.count;
+    return this.scaleMedians.samples;
   }
 
   /** Whether the face scale in force comes from frontal frames only (turned frames no longer count). */
   get scaleFromFrontal(): boolean {
-    return this.scaleMedian === (this.source === 'edges' ? this.edgeScale : this.landmarkScale).frontal;
+    const m = this.scaleMedians.inForce;
+    return m.inForce === m.frontal;
+  }
+
+  /** Whether the face scale in force comes from both eyes of each frame (not single eyes). */
+  get scaleFromPairs(): boolean {
+    return this.scaleMedians.inForce === this.scaleMedians.pairs;
   }
 
   /** Whether the face scale in force comes from image-fitted iris edges or from the iris landmarks. */

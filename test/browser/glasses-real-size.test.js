@@ -17,8 +17,8 @@
 // thickness behind the lens plane is included in that prediction).
 //
 // The issue's targets: median |error| <= 2 %, worst <= 5 % (both measures), PD within 1.5 mm of the
-// labels. None is met yet on every measure: each is printed against its target and guarded at the level
-// reached (see the GUARD constants); the pixel median is asserted at its target. A render on which FaceLandmarker finds no face is listed and left out (at most two of 18).
+// labels. The medians are asserted at their target; the worst case and the PD are printed against their
+// targets and guarded at the level reached (see the GUARD constants). A render on which FaceLandmarker finds no face is listed and left out (at most two of 18).
 // The table is printed; docs/scale.md has the before/after tables.
 import * as THREE from 'three';
 import '/dist/define.js';
@@ -254,20 +254,18 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
     console.log(`real-size table (${rows.length} renders, ${tracked.length} with a tracked face; statistics over those)\n${lines.join('\n')}`);
   });
 
-  // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: the pixel
-  // median (1.41 %). Not met, printed against the targets and guarded a little above the level reached so
-  // they cannot regress unseen (tighten the guards when the iris measure reaches the targets):
-  // - the camera median, 2.03 % (it read 1.63 % while a still's pose filter ran on the wall clock, whose lag
-  //   mixed a still's first, unsettled frames into one render's pose);
-  // - the worst case, 5.6 % / 6.0 %, and the PD, worst 3.7 mm (Obama's 14-15 px irises under a smile's narrow
-  //   lid opening, where one eye is often unmeasurable and the other carries the flat render's yaw bias:
-  //   docs/scale.md).
+  // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: both medians
+  // (camera 0.67 %, pixels 0.95 %: a frame's two eyes are one measure, so the flat render's opposite per-eye
+  // errors cancel) and the PD on the business photo (worst 0.51 mm). Not met, printed against the targets and
+  // guarded a little above the level reached so they cannot regress unseen: the worst case, 5.6 % / 5.9 %,
+  // and the Obama portrait's PD, worst 3.7 mm (its 14-15 px irises under a smile's narrow lid opening: at
+  // 640x360 only one eye can be measured, and it carries the render's per-eye error alone; docs/scale.md).
   // Every figure is the same from run to run: a still's landmarks, pose filter and fit reports are on the
   // tracker's still clock.
   const TARGET = { median: 2, worst: 5, pdMm: 1.5 };
-  const GUARD = { median: 2.5, within5Missing: 2, worst: 8, pdMmBusiness: 2.5, pdMm: 5 };
+  const GUARD = { within5Missing: 1, worst: 7, pdMmBusiness: TARGET.pdMm, pdMm: 4.5 };
 
-  it('draws the frame within 2 % median of the predicted width (pixels; camera median and worst case guarded)', () => {
+  it('draws the frame within 2 % median of the predicted width (camera and pixels; worst case guarded)', () => {
     assert(rows.length === 18, `all renders measured (${rows.length})`);
     // MediaPipe misses the face on a render now and then (the face-painted photo turned 20 degrees):
     // that is the detector's limit, not the scale's; such renders are listed in the table and left out
@@ -280,8 +278,7 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
       const within = errs.filter((e) => e <= TARGET.worst).length;
       console.log(`${key}: median ${median(errs).toFixed(2)} % (target ${TARGET.median} %: ${median(errs) <= TARGET.median ? 'met' : 'NOT MET'}), worst ${worst.toFixed(2)} % ` +
         `(target ${TARGET.worst} %: ${worst <= TARGET.worst ? 'met' : 'NOT MET'}), ${within} of ${errs.length} within ${TARGET.worst} %`);
-      const medianBound = key === 'errPixels' ? TARGET.median : GUARD.median;
-      assert(median(errs) <= medianBound, `${key}: median |error| ${median(errs).toFixed(2)} % > ${medianBound} %`);
+      assert(median(errs) <= TARGET.median, `${key}: median |error| ${median(errs).toFixed(2)} % > ${TARGET.median} %`);
       assert(within >= errs.length - GUARD.within5Missing, `${key}: only ${within} of ${errs.length} renders within ${TARGET.worst} %`);
       assert(worst <= GUARD.worst, `${key}: worst |error| ${worst.toFixed(2)} % > the ${GUARD.worst} % guard`);
     }

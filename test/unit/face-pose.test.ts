@@ -196,6 +196,43 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
   });
 });
 
+describe('both eyes of a frame are one measure', () => {
+  // A pose whose depth is wrong between the eyes (a flat photo read as barely turned) makes one iris read
+  // 5 % large and the other 5 % small; frames where the large one is refused must not tip the median.
+  const R = mulMat3(rodrigues({ x: 0, y: 0.1, z: 0 }), FRONTAL);
+  const t = { x: 0, y: 0, z: 450 };
+  const scale = 1.02;
+  const e = trueEdges(R, t, scale, 11.7);
+  const widen = (p: IrisEdgePoints, k: number): IrisEdgeFit => {
+    const cx = (p.a.x + p.b.x) / 2, cy = (p.a.y + p.b.y) / 2;
+    const a = { x: cx + (p.a.x - cx) * k, y: cy + (p.a.y - cy) * k }, b = { x: cx + (p.b.x - cx) * k, y: cy + (p.b.y - cy) * k };
+    return { ok: true, diameter: 1, landmarkDiameter: 1, a, b, rowsFound: 5, rowsUsed: 5, residual: 0.1, contrast: 90 };
+  };
+  const both = { right: widen(e.right, 1.05), left: widen(e.left, 0.95) };
+  const leftOnly = { right: { ...widen(e.right, 1.05), ok: false }, left: widen(e.left, 0.95) };
+  const landmarks = render(R, t, scale);
+
+  it('the mean of both eyes rules once 3 frames had both: single-eye frames no longer count', () => {
+    const builder = new FaceStateBuilder();
+    let state = builder.build(landmarks, K, 0, 11.7, both);
+    for (let i = 1; i < 8; i++) state = builder.build(landmarks, K, i * 33, 11.7, i < 3 ? both : leftOnly);
+    expect(builder.scaleFromPairs).toBe(true);
+    expect(builder.scaleSamples).toBe(6);
+    // 1 / mean(1.05, 0.95) in scale terms: the two eyes' errors cancel to within 0.3 %.
+    expect(Math.abs(state.modelScale / scale - 1)).toBeLessThan(0.003);
+  });
+
+  it('with fewer than 3 such frames the single eyes\' median stands in (and carries that eye\'s error)', () => {
+    const builder = new FaceStateBuilder();
+    let state = builder.build(landmarks, K, 0, 11.7, both);
+    for (let i = 1; i < 8; i++) state = builder.build(landmarks, K, i * 33, 11.7, leftOnly);
+    expect(builder.scaleFromPairs).toBe(false);
+    expect(builder.irisSource).toBe('edges');
+    // Seven small left irises against one large right one: the median sits on the left eye, 5 % large.
+    expect(state.modelScale / scale).toBeGreaterThan(1.04);
+  });
+});
+
 describe('a turned head does not move the face scale measured frontally', () => {
   const t = { x: 10, y: 5, z: 500 };
   const scale = 1.03;
