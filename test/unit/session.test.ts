@@ -411,10 +411,10 @@ describe('Session under a fake clock', () => {
     session.setHandOcclusion(false);
     session.setSource(source);
     await run(clock, 20, 1000 / 60);
-    // The shopper's iris is measured larger (a card, say): the face scale's running median moves towards
-    // 12.6 / 11.7 of what it was.
+    // The shopper's iris is measured larger (a card, say): the face scale's running median (45 frames)
+    // moves to 12.6 / 11.7 of what it was once the new frames outnumber the old.
     iris = 12.6;
-    await run(clock, 5, 1000 / 30);
+    await run(clock, 25, 1000 / 30);
     // The host's latest report (fit events are spaced 250 ms apart and may predate the last frame).
     const last = session.item('r')!.fit!.measures.length!;
     // The report follows the new ruler (a median over the frames since), not the 15-frame median of the old one.
