@@ -6,11 +6,14 @@
 import type { TrackingState } from '../core/events.js';
 import type { BodyState, FaceState, FrameState, HandScaleInfo, IntrinsicsSource, ScaleInfo, SegmentationMask, ShopperMeasurements } from '../core/frame-state.js';
 import type { Intrinsics, Vec2, Vec3 } from '../math/types.js';
-import { FaceStateBuilder } from '../tracking/face-state.js';
+import { FaceStateBuilder, PRIOR_FACE_SCALE_ERROR } from '../tracking/face-state.js';
 import { gateFace, type FaceGateOptions } from '../tracking/face-gate.js';
 import { HandTracker } from '../tracking/hand/hand-tracks.js';
 import type { TrackerResult } from '../tracking/protocol.js';
 import type { ResolvedNeeds } from './tracker-host.js';
+
+/** The frame's scale when the face scale is an average adult's (`FaceStateBuilder.scaleFromPrior`). */
+const FACE_PRIOR_SCALE_INFO: ScaleInfo = Object.freeze({ source: 'prior', expectedError: PRIOR_FACE_SCALE_ERROR });
 
 /** Consecutive tracked frames before a newly found face is shown. */
 export const FACE_CONFIRM_FRAMES = 3;
@@ -118,7 +121,8 @@ export class FrameBuilder {
       time: result.timestamp,
       intrinsics,
       intrinsicsSource: inputs.intrinsicsSource,
-      scale: inputs.scale,
+      // A face whose every frame was turned too far to measure its iris has an average adult's size.
+      scale: face && this.face.scaleFromPrior ? FACE_PRIOR_SCALE_INFO : inputs.scale,
       imageSize: { width: result.width, height: result.height },
       face,
       hands,

@@ -18,14 +18,20 @@
  * looking at the screen, so the eyes turn back towards the camera and the iris is not foreshortened by
  * the head's yaw as the model assumes (1 / cos(yaw) - 1: 3.5 % large at 15 degrees, 41 % at 45). Once
  * enough frontal eyes are measured, turned frames no longer move the scale; without them (a still of a
- * turned head) every frame counts.
+ * turned head) every frame counts, up to `IRIS_RULER_MAX_YAW_DEG`.
+ *
+ * Beyond 30 degrees of yaw the iris is no ruler: it reads 15 % large or more when the eyes look at the camera,
+ * its horizontal extent is foreshortened to under 12 px at a webcam's resolution, and the nose hides part of
+ * the far eye (a head render turned 45 degrees read its face 12 % large from one side and 8 % small from the
+ * other). Such frames never count. Until a frame within the limit has been measured (a still of a head turned
+ * further), the face scale is an average adult's (`PRIOR_FACE_SCALE`), and `scaleFromPrior` says so.
  */
 import type { FaceState } from '../core/frame-state.js';
 import { backProject } from '../math/camera.js';
 import { OneEuroFilter, type OneEuroOptions } from '../math/one-euro.js';
 import { applyMat3, mat3FromQuaternion, quaternionFromMat3 } from '../math/rotation.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
-import { FACE, canonicalFace, headYawDeg } from './canonical-face.js';
+import { CANONICAL_IRIS_MM, DEFAULT_IRIS_DIAMETER_MM, FACE, canonicalFace, headYawDeg } from './canonical-face.js';
 import { FaceScaleEstimator, estimateFacePose, faceScaleFromIris, facePoints, type IrisEdgePoints, type IrisSource } from './face-pose.js';
 import type { IrisEdgeFit } from './iris-edges.js';
 
@@ -34,6 +40,12 @@ const MIN_EDGE_SAMPLES = 3;
 
 /** Heads turned by at most this yaw (degrees) measure the iris frontally (gaze bias at most 3.5 %, above). */
 export const FRONTAL_YAW_DEG = 15;
+/** Heads turned further than this (degrees) do not measure the iris at all (see above). */
+export const IRIS_RULER_MAX_YAW_DEG = 30;
+/** An average adult's face scale: the canonical face, whose iris is 12 mm, with the average 11.7 mm iris. */
+export const PRIOR_FACE_SCALE = DEFAULT_IRIS_DIAMETER_MM / CANONICAL_IRIS_MM;
+/** Relative spread of adult face sizes about `PRIOR_FACE_SCALE` (docs/scale.md, the face prior). */
+export const PRIOR_FACE_SCALE_ERROR = 0.055;
 /** Frontal eye measurements (two a frame) needed before turned frames stop counting. */
 const MIN_FRONTAL_SAMPLES = 6;
 
@@ -132,13 +144,17 @@ export class FaceStateBuilder {
     const edges = { right: trusted(iris?.right), left: trusted(iris?.left) };
     const estimate = estimateFacePose(landmarks, k, this.previous ?? undefined, edges);
     this.previous = estimate.canonicalPose;
-    const frontal = Math.abs(headYawDeg(estimate.canonicalPose.rotation)) <= FRONTAL_YAW_DEG;
-    const measured = (source: IrisSource) =>
-      estimate.eyes.filter((eye) => !eye.rejected && eye.source === source).map((eye) => faceScaleFromIris(eye.irisScale, irisDiameterMm));
-    this.edgeScale.add(measured('edges'), frontal);
-    this.landmarkScale.add(measured('landmarks'), frontal);
-    this.source = this.edgeScale.count >= MIN_EDGE_SAMPLES ? 'edges' : 'landmarks';
-    const faceScale = this.scaleMedian.current();
+    const yaw = Math.abs(headYawDeg(estimate.canonicalPose.rotation));
+    const frontal = yaw <= FRONTAL_YAW_DEG;
+    if (yaw <= IRIS_RULER_MAX_YAW_DEG) {
+      const measured = (source: IrisSource) =>
+        estimate.eyes.filter((eye) => !eye.rejected && eye.source === source).map((eye) => faceScaleFromIris(eye.irisScale, irisDiameterMm));
+      this.edgeScale.add(measured('edges'), frontal);
+      this.landmarkScale.add(measured('landmarks'), frontal);
+    }
+    // The landmarks stand in until a few eyes are fitted on the image, unless there are no landmark eyes at all.
+    this.source = this.edgeScale.count >= MIN_EDGE_SAMPLES || (this.edgeScale.count > 0 && this.landmarkScale.count === 0) ? 'edges' : 'landmarks';
+    const faceScale = this.scaleFromPrior ? PRIOR_FACE_SCALE : this.scaleMedian.current();
     const t = estimate.canonicalPose.translation;
     let q = quaternionFromMat3(estimate.canonicalPose.rotation);
     // q and -q are the same rotation: keep the sign continuous so the filter does not swing through 180 degrees.
@@ -188,6 +204,11 @@ export class FaceStateBuilder {
   get scaleFromFrontal(): boolean {
     const m = this.scaleMedians.inForce;
     return m.inForce === m.frontal;
+  }
+
+  /** Whether no frame has measured the iris yet (every frame turned past `IRIS_RULER_MAX_YAW_DEG`): the face scale is `PRIOR_FACE_SCALE`. */
+  get scaleFromPrior(): boolean {
+    return this.scaleMedian.count === 0;
   }
 
   /** Whether the face scale in force comes from both eyes of each frame (not single eyes). */

@@ -12,15 +12,15 @@
 //     and without the temple, with and without the occluders, as head-occluder.test.js counts them).
 // (b) hat: the beanie's cuff (its lowest drawn row at the forehead anchor's column) within 5 mm of the SDK's
 //     forehead anchor (headAnchor, as hat-turns.test.js), on every frame of the clip; also against the
-//     renderer's truth: the photo point under the forehead anchor at yaw 0, carried by the mesh to each yaw.
-//     The mirror side (-45) is logged, not asserted: there the SDK's face scale reads about 1.21 (0.99-1.10
-//     on the clip) and the beanie sinks into the head occluders (NOT MET, see the log).
+//     renderer's truth: the photo point under the forehead anchor at yaw 0, carried by the mesh to each yaw;
+//     the mirror side (-45) too. Past 30 degrees the SDK does not measure the iris: a lone still there has an
+//     average adult's face scale (asserted), where its far eye read 1.21 and sank the beanie into the head.
 // The MediaPipe (SDK) yaw of each render is asserted within 8 degrees of the rendered yaw (seen: 0.3-4.1).
 // (c) earrings: at +-45 deg the far stud is hidden (the truth: its lobe is not visible) and the near one
 //     drawn, the SDK's piercing anchor and the drawn stud within 20 mm (earrings-photos.test.js's tolerance)
 //     of the transferred lobe label.
 // (d) a live stream (canvas.captureStream, one session, no reset between views): frontal frames, then the
-//     head held at -45 degrees (the mirror side, whose still reads the face scale about 1.21) for longer than
+//     head held at -45 degrees (the mirror side) for longer than
 //     the scale median's window: the face scale stays the frontal one (turned frames stop counting once
 //     frontal ones are measured) and the beanie's cuff stays within 5 mm of the forehead anchor.
 // Figures for 0/15/30 degrees are logged too. Screenshots: /tmp/shots/turned-<yaw>.png (the render) and
@@ -129,7 +129,7 @@ describe('turned head to 45 degrees: glasses, hat, earrings on photo-textured re
         }
         const tr2 = performance.now();
         const face = viewer.frameState.face;
-        const row = { ms: [tr1 - tr0, tr2 - tr1], scale: face.modelScale, yaw, found: true, mpYaw: yawDeg(face), source: viewer.frameState.intrinsicsSource, z: face.pose.translation.z, near: r.nearSide };
+        const row = { ms: [tr1 - tr0, tr2 - tr1], scale: face.modelScale, scaleSource: viewer.frameState.scale.source, yaw, found: true, mpYaw: yawDeg(face), source: viewer.frameState.intrinsicsSource, z: face.pose.translation.z, near: r.nearSide };
         // (b) the hat line
         const hat = drawn(renderOnly(viewer, BEANIE.id));
         const anchor = headAnchor(face, 'forehead');
@@ -210,11 +210,11 @@ describe('turned head to 45 degrees: glasses, hat, earrings on photo-textured re
     for (const r of rows) check(r.found, `a face found at ${r.yaw} deg`);
     for (const r of found) check(Math.abs(r.mpYaw - r.yaw) <= 8, `the SDK's yaw ${f1(r.mpYaw)} deg within 8 deg of the rendered ${r.yaw}`);
     // (b)
-    for (const r of found.filter((x) => x.yaw < 0)) {
-      // The mirror side is not part of the issue's clip (0 to 45): logged, flagged, not asserted.
-      if (!(Math.abs(r.hatMm) <= 5)) console.log(`NOT MET (mirror side, not asserted): hat line ${f1(r.hatMm)} mm from the forehead anchor at ${r.yaw} deg`);
-    }
-    for (const r of found.filter((x) => x.yaw >= 0)) {
+    // Every view, the mirror side too: past 30 degrees (the SDK's +-40.8 and -42.2 at +-45) no frame measures the
+    // iris, so a lone still there has an average adult's face scale (0.975, against 1.076 frontal) instead of the
+    // 1.20 its far eye read before.
+    for (const r of found.filter((x) => Math.abs(x.mpYaw) > 30)) check(Math.abs(r.scale - 0.975) < 1e-6 && r.scaleSource === 'prior', `at ${r.yaw} deg (SDK ${f1(r.mpYaw)}) the face scale is the prior's (${r.scale.toFixed(3)}, frame.scale.source ${r.scaleSource})`);
+    for (const r of found) {
       check(Math.abs(r.hatMm) <= 5, `hat line within 5 mm of the forehead anchor at ${r.yaw} deg (${f1(r.hatMm)} mm)`);
       check(Math.abs(r.hatTruthMm) <= 5, `hat line within 5 mm of the yaw-0 forehead point at ${r.yaw} deg (${f1(r.hatTruthMm)} mm)`);
     }

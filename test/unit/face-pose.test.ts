@@ -5,7 +5,7 @@ import { applyMat3, mulMat3, rodrigues } from '../../src/math/rotation.js';
 import type { Intrinsics, Pose, Vec2 } from '../../src/math/types.js';
 import { canonicalFace, FACE } from '../../src/tracking/canonical-face.js';
 import { estimateFacePose, faceScaleFromIris, FaceScaleEstimator, metricPose, type IrisEdgePoints } from '../../src/tracking/face-pose.js';
-import { FaceStateBuilder, FRONTAL_YAW_DEG } from '../../src/tracking/face-state.js';
+import { FaceStateBuilder, FRONTAL_YAW_DEG, IRIS_RULER_MAX_YAW_DEG, PRIOR_FACE_SCALE } from '../../src/tracking/face-state.js';
 import { headYawDeg } from '../../src/tracking/canonical-face.js';
 import type { IrisEdgeFit } from '../../src/tracking/iris-edges.js';
 
@@ -277,29 +277,43 @@ describe('a turned head does not move the face scale measured frontally', () => 
     expect(Math.abs(state.irisRight.z - t.z) / t.z).toBeLessThan(0.06);
   });
 
-  it('a still of a turned head has no frontal frame: its own frames give the scale, with the gaze bias', () => {
+  it('a still of a head turned 25 degrees has no frontal frame: its own frames give the scale, with the gaze bias', () => {
+    const builder = new FaceStateBuilder();
+    let state = frame(builder, 25, 0);
+    for (let i = 1; i < 15; i++) state = frame(builder, 25, i);
+    expect(builder.scaleFromFrontal).toBe(false);
+    expect(builder.scaleFromPrior).toBe(false);
+    // 1 / cos(25 deg) = 1.10: the face reads about 0.91 times its size (what the gate keeps out of a live session).
+    expect(state.modelScale / scale).toBeGreaterThan(0.88);
+    expect(state.modelScale / scale).toBeLessThan(0.94);
+  });
+
+  it(`past ${IRIS_RULER_MAX_YAW_DEG} degrees the iris is no ruler: a still turned 35 degrees has an average adult's face scale`, () => {
     const builder = new FaceStateBuilder();
     let state = frame(builder, 35, 0);
     for (let i = 1; i < 15; i++) state = frame(builder, 35, i);
-    expect(builder.scaleFromFrontal).toBe(false);
-    // 1 / cos(35 deg) = 1.22: the face reads about 0.82 times its size (what the gate keeps out of a live session).
-    expect(state.modelScale / scale).toBeGreaterThan(0.78);
-    expect(state.modelScale / scale).toBeLessThan(0.88);
+    // Measured, it would read 1 / cos(35 deg) = 1.22 large (0.82 of its size); the prior is 11.7 / 12.
+    expect(builder.scaleFromPrior).toBe(true);
+    expect(state.modelScale).toBeCloseTo(PRIOR_FACE_SCALE, 9);
+    // The first frame within the limit measures it.
+    state = frame(builder, 10, 15);
+    expect(builder.scaleFromPrior).toBe(false);
+    expect(Math.abs(state.modelScale / scale - 1)).toBeLessThan(0.03);
   });
 
   it(`frames within ${FRONTAL_YAW_DEG} degrees count as frontal; the turned frames count until 3 frontal ones are in`, () => {
     const builder = new FaceStateBuilder();
-    for (let i = 0; i < 10; i++) frame(builder, 35, i);
-    const turned = builder.build(render(poseAt(35), t, scale), K, 330, 11.7, gazeEdges(poseAt(35))).modelScale;
+    for (let i = 0; i < 10; i++) frame(builder, 25, i);
+    const turned = builder.build(render(poseAt(25), t, scale), K, 330, 11.7, gazeEdges(poseAt(25))).modelScale;
     frame(builder, 12, 11);
     frame(builder, -12, 12);
     expect(builder.scaleFromFrontal).toBe(false);
     const state = frame(builder, 10, 13);
     expect(builder.scaleFromFrontal).toBe(true);
     expect(builder.scaleSamples).toBe(6);
-    // Looking at the camera from 10-12 degrees reads the iris 1.5-2.2 % large: the scale is within 3 % of the truth, the turned one was 18 % off.
+    // Looking at the camera from 10-12 degrees reads the iris 1.5-2.2 % large: the scale is within 3 % of the truth, the turned one was 9 % off.
     expect(Math.abs(state.modelScale / scale - 1)).toBeLessThan(0.03);
-    expect(Math.abs(turned / scale - 1)).toBeGreaterThan(0.12);
+    expect(Math.abs(turned / scale - 1)).toBeGreaterThan(0.07);
   });
 });
 
