@@ -20,7 +20,7 @@
  * enough frontal eyes are measured, turned frames no longer move the scale; without them (a still of a
  * turned head) every frame counts, up to `IRIS_RULER_MAX_YAW_DEG`.
  *
- * Beyond 30 degrees of yaw the iris is no ruler: it reads 15 % large or more when the eyes look at the camera,
+ * Beyond 35 degrees of yaw the iris is no ruler: it reads 22 % large or more when the eyes look at the camera,
  * its horizontal extent is foreshortened to under 12 px at a webcam's resolution, and the nose hides part of
  * the far eye (a head render turned 45 degrees read its face 12 % large from one side and 8 % small from the
  * other). Such frames never count. Until a frame within the limit has been measured (a still of a head turned
@@ -40,8 +40,12 @@ const MIN_EDGE_SAMPLES = 3;
 
 /** Heads turned by at most this yaw (degrees) measure the iris frontally (gaze bias at most 3.5 %, above). */
 export const FRONTAL_YAW_DEG = 15;
-/** Heads turned further than this (degrees) do not measure the iris at all (see above). */
-export const IRIS_RULER_MAX_YAW_DEG = 30;
+/**
+ * Heads turned further than this (degrees) do not measure the iris at all (see above). Between the evidence
+ * here: a real photo read as turned 32 degrees measures a usable face scale (its headband and beanie sit on
+ * the head), the head renders read as turned 41-42 degrees do not (12 % large, 8 % small).
+ */
+export const IRIS_RULER_MAX_YAW_DEG = 35;
 /** An average adult's face scale: the canonical face, whose iris is 12 mm, with the average 11.7 mm iris. */
 export const PRIOR_FACE_SCALE = DEFAULT_IRIS_DIAMETER_MM / CANONICAL_IRIS_MM;
 /** Relative spread of adult face sizes about `PRIOR_FACE_SCALE` (docs/scale.md, the face prior). */

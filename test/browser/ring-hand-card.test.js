@@ -158,7 +158,10 @@ describe('the hand measured with a card beside the fingers (rendered hand, real 
       const prompt = viewer.shadowRoot.querySelector('[part="card-prompt"]').textContent;
       viewer.shadowRoot.querySelector('[part="card-confirm"]').click();
       const confirmed = await manual;
-      assert(confirmed.adjusted === false && Math.abs(confirmed.factor / rows.at(-1).measured - 1) < 0.002, `confirmed corners give the detected factor (${confirmed.factor} against ${rows.at(-1).measured})`);
+      // The same card corners; the knuckles are tracked again on the still from the tracker's state after the
+      // first measurement, so their landmarks, and the factor, may differ by a few tenths of a per cent (0.23 %
+      // seen once in a full suite run; the factor's own sigma is about 2 %).
+      assert(confirmed.adjusted === false && Math.abs(confirmed.factor / rows.at(-1).measured - 1) < 0.005, `confirmed corners give the detected factor (${confirmed.factor} against ${rows.at(-1).measured})`);
       assert(/Card found/.test(prompt), `the editor says the card was found: ${prompt}`);
       const cancelled = viewer.measureHandScale();
       assert(await editorOpen(), 'the editor opens again');

@@ -13,7 +13,7 @@
 // (b) hat: the beanie's cuff (its lowest drawn row at the forehead anchor's column) within 5 mm of the SDK's
 //     forehead anchor (headAnchor, as hat-turns.test.js), on every frame of the clip; also against the
 //     renderer's truth: the photo point under the forehead anchor at yaw 0, carried by the mesh to each yaw;
-//     the mirror side (-45) too. Past 30 degrees the SDK does not measure the iris: a lone still there has an
+//     the mirror side (-45) too. Past 35 degrees the SDK does not measure the iris: a lone still there has an
 //     average adult's face scale (asserted), where its far eye read 1.21 and sank the beanie into the head.
 // The MediaPipe (SDK) yaw of each render is asserted within 8 degrees of the rendered yaw (seen: 0.3-4.1).
 // (c) earrings: at +-45 deg the far stud is hidden (the truth: its lobe is not visible) and the near one
@@ -210,10 +210,10 @@ describe('turned head to 45 degrees: glasses, hat, earrings on photo-textured re
     for (const r of rows) check(r.found, `a face found at ${r.yaw} deg`);
     for (const r of found) check(Math.abs(r.mpYaw - r.yaw) <= 8, `the SDK's yaw ${f1(r.mpYaw)} deg within 8 deg of the rendered ${r.yaw}`);
     // (b)
-    // Every view, the mirror side too: past 30 degrees (the SDK's +-40.8 and -42.2 at +-45) no frame measures the
+    // Every view, the mirror side too: past 35 degrees (the SDK's +40.8 and -42.2 at +-45) no frame measures the
     // iris, so a lone still there has an average adult's face scale (0.975, against 1.076 frontal) instead of the
     // 1.20 its far eye read before.
-    for (const r of found.filter((x) => Math.abs(x.mpYaw) > 30)) check(Math.abs(r.scale - 0.975) < 1e-6 && r.scaleSource === 'prior', `at ${r.yaw} deg (SDK ${f1(r.mpYaw)}) the face scale is the prior's (${r.scale.toFixed(3)}, frame.scale.source ${r.scaleSource})`);
+    for (const r of found.filter((x) => Math.abs(x.mpYaw) > 35)) check(Math.abs(r.scale - 0.975) < 1e-6 && r.scaleSource === 'prior', `at ${r.yaw} deg (SDK ${f1(r.mpYaw)}) the face scale is the prior's (${r.scale.toFixed(3)}, frame.scale.source ${r.scaleSource})`);
     for (const r of found) {
       check(Math.abs(r.hatMm) <= 5, `hat line within 5 mm of the forehead anchor at ${r.yaw} deg (${f1(r.hatMm)} mm)`);
       check(Math.abs(r.hatTruthMm) <= 5, `hat line within 5 mm of the yaw-0 forehead point at ${r.yaw} deg (${f1(r.hatTruthMm)} mm)`);

@@ -288,11 +288,11 @@ describe('a turned head does not move the face scale measured frontally', () => 
     expect(state.modelScale / scale).toBeLessThan(0.94);
   });
 
-  it(`past ${IRIS_RULER_MAX_YAW_DEG} degrees the iris is no ruler: a still turned 35 degrees has an average adult's face scale`, () => {
+  it(`past ${IRIS_RULER_MAX_YAW_DEG} degrees the iris is no ruler: a still turned 40 degrees has an average adult's face scale`, () => {
     const builder = new FaceStateBuilder();
-    let state = frame(builder, 35, 0);
-    for (let i = 1; i < 15; i++) state = frame(builder, 35, i);
-    // Measured, it would read 1 / cos(35 deg) = 1.22 large (0.82 of its size); the prior is 11.7 / 12.
+    let state = frame(builder, 40, 0);
+    for (let i = 1; i < 15; i++) state = frame(builder, 40, i);
+    // Measured, it would read 1 / cos(40 deg) = 1.31 large (0.77 of its size); the prior is 11.7 / 12.
     expect(builder.scaleFromPrior).toBe(true);
     expect(state.modelScale).toBeCloseTo(PRIOR_FACE_SCALE, 9);
     // The first frame within the limit measures it.
