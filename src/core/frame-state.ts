@@ -33,7 +33,10 @@ export interface TrackerNeeds {
 /** The trackers an item may mark optional in its needs. */
 export type OptionalTracker = 'segmentation' | 'pose';
 
-/** Where the metric scale in force comes from, best first. */
+/**
+ * Where the metric scale in force comes from, best first. `'prior'`: an average adult's face, while no frame has
+ * measured the iris (every frame turned past 35 degrees of yaw, as a lone still of a head in profile).
+ */
 export type ScaleSource = 'card' | 'iris' | 'profile' | 'prior';
 
 /** Where the intrinsics in force come from. */
