@@ -91,6 +91,17 @@ function trueEdges(rotation: number[], t: { x: number; y: number; z: number }, s
   return { right: eye(FACE.rightIrisCentre), left: eye(FACE.leftIrisCentre) };
 }
 
+/** Edges `k` times as wide about their middle (along x): an eye read that much large or small. */
+function widened(e: IrisEdgePoints, k: number): IrisEdgePoints {
+  const cx = (e.a.x + e.b.x) / 2;
+  return { ...e, a: { x: cx + (e.a.x - cx) * k, y: e.a.y }, b: { x: cx + (e.b.x - cx) * k, y: e.b.y } };
+}
+
+/** A trusted image fit with these edges, as the worker reports one. */
+function edgeFit(p: IrisEdgePoints): IrisEdgeFit {
+  return { ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100 };
+}
+
 describe('the iris scale is the horizontal diameter in the face frame', () => {
   for (const [name, yaw, roll, pitch] of [
     ['frontal', 0, 0, 0],
@@ -156,11 +167,7 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
     const R = mulMat3(rodrigues({ x: 0, y: -0.15, z: 0 }), FRONTAL);
     const t = { x: 0, y: 0, z: 450 };
     const edges = trueEdges(R, t, 1, 12);
-    const widen = (e: IrisEdgePoints, k: number): IrisEdgePoints => {
-      const cx = (e.a.x + e.b.x) / 2;
-      return { ...e, a: { x: cx + (e.a.x - cx) * k, y: e.a.y }, b: { x: cx + (e.b.x - cx) * k, y: e.b.y } };
-    };
-    const est = estimateFacePose(render(R, t, 1), K, undefined, { right: widen(edges.right, 0.95), left: widen(edges.left, 1.05) });
+    const est = estimateFacePose(render(R, t, 1), K, undefined, { right: widened(edges.right, 0.95), left: widened(edges.left, 1.05) });
     expect(est.eyes.every((e) => e.source === 'edges' && !e.rejected)).toBe(true);
     expect(est.irisScale).toBeCloseTo(1, 2);
   });
@@ -175,7 +182,7 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
       for (const id of ids) landmarks[id] = { x: landmarks[c]!.x + 1.08 * (landmarks[id]!.x - landmarks[c]!.x), y: landmarks[c]!.y + 1.08 * (landmarks[id]!.y - landmarks[c]!.y) };
     }
     const e = trueEdges(R, t, scale, 11.7);
-    const fit = (p: IrisEdgePoints): IrisEdgeFit => ({ ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100 });
+    const fit = edgeFit;
     const builder = new FaceStateBuilder();
     builder.build(landmarks, K, 0, 11.7);
     expect(builder.irisSource).toBe('landmarks');
@@ -203,11 +210,7 @@ describe('both eyes of a frame are one measure', () => {
   const t = { x: 0, y: 0, z: 450 };
   const scale = 1.02;
   const e = trueEdges(R, t, scale, 11.7);
-  const widen = (p: IrisEdgePoints, k: number): IrisEdgeFit => {
-    const cx = (p.a.x + p.b.x) / 2, cy = (p.a.y + p.b.y) / 2;
-    const a = { x: cx + (p.a.x - cx) * k, y: cy + (p.a.y - cy) * k }, b = { x: cx + (p.b.x - cx) * k, y: cy + (p.b.y - cy) * k };
-    return { ok: true, diameter: 1, landmarkDiameter: 1, a, b, rowsFound: 5, rowsUsed: 5, residual: 0.1, contrast: 90 };
-  };
+  const widen = (p: IrisEdgePoints, k: number): IrisEdgeFit => edgeFit(widened(p, k));
   const both = { right: widen(e.right, 1.05), left: widen(e.left, 0.95) };
   const leftOnly = { right: { ...widen(e.right, 1.05), ok: false }, left: widen(e.left, 0.95) };
   const landmarks = render(R, t, scale);
@@ -236,7 +239,7 @@ describe('both eyes of a frame are one measure', () => {
 describe('a turned head does not move the face scale measured frontally', () => {
   const t = { x: 10, y: 5, z: 500 };
   const scale = 1.03;
-  const fit = (p: IrisEdgePoints): IrisEdgeFit => ({ ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100 });
+  const fit = edgeFit;
   const poseAt = (yawDeg: number) => mulMat3(rodrigues({ x: 0, y: (yawDeg * Math.PI) / 180, z: 0 }), FRONTAL);
   /** Edges of irises that look at the camera (the shopper watches the screen): each limbus faces the camera, not the face's front. */
   const gazeEdges = (rotation: number[]): { right: IrisEdgeFit; left: IrisEdgeFit } => {
