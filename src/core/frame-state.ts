@@ -23,6 +23,12 @@ export interface TrackerNeeds {
    */
   handImages?: boolean;
   /**
+   * This shopper's ear lobes, found on the image (`FaceState.earLobes`), for items that hang from them
+   * (earrings). Costs a read-back of two boxes beside the jaw and a colour search in the worker (0.2-4 ms
+   * a frame, growing with the face's size: docs/items/earrings.md); only with `face`.
+   */
+  earLobes?: boolean;
+  /**
    * Of `segmentation` and `pose`, those the item can do without: when that model fails to load, the
    * mount goes on without it (its frame field stays null) and the viewer warns `tracker-unavailable`,
    * instead of rejecting the mount with `asset-load-failed`.
@@ -63,6 +69,15 @@ export interface FaceState {
   irisLeft: Vec3;
   /** Tracker confidence 0..1. */
   score: number;
+  /**
+   * This shopper's ear-lobe piercing points measured on the image, when an item's needs ask for `earLobes`:
+   * canonical-face millimetres in the head's frame, like the head model's anchors (multiply by
+   * `modelScale` and place with `pose`, as `headPointToCamera` does). Each side is the median of the last
+   * 15 frames whose image showed that ear standing out against the background; null for a side not found
+   * yet (hair over the ear, a background as skin-coloured as the face, an ear turned away). They persist
+   * while the same face is tracked, so a lobe measured frontally follows the head when it turns.
+   */
+  earLobes?: { readonly right: Vec3 | null; readonly left: Vec3 | null };
 }
 
 /** Where a hand's metric scale comes from: MediaPipe's average hand, a card measurement, a stored profile. */

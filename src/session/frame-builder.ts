@@ -6,6 +6,7 @@
 import type { TrackingState } from '../core/events.js';
 import type { BodyState, FaceState, FrameState, HandScaleInfo, IntrinsicsSource, ScaleInfo, SegmentationMask, ShopperMeasurements } from '../core/frame-state.js';
 import type { Intrinsics, Vec2, Vec3 } from '../math/types.js';
+import { headAnchorLocal } from '../render/head-anchors.js';
 import { FaceStateBuilder, PRIOR_FACE_SCALE_ERROR } from '../tracking/face-state.js';
 import { gateFace, type FaceGateOptions } from '../tracking/face-gate.js';
 import { HandTracker } from '../tracking/hand/hand-tracks.js';
@@ -54,7 +55,7 @@ const toMillimetres = (a: Float32Array): Vec3[] => {
 };
 
 export class FrameBuilder {
-  private readonly face = new FaceStateBuilder();
+  private readonly face = new FaceStateBuilder({ earLobeModel: { right: headAnchorLocal('earLobeRight'), left: headAnchorLocal('earLobeLeft') } });
   private readonly hands = new HandTracker();
   /** Consecutive frames with a gated face: a face must persist before it is shown. */
   private faceStreak = 0;
@@ -93,7 +94,7 @@ export class FrameBuilder {
       const verdict = gateFace(landmarks, result, raw.map((h) => h.landmarks), this.gate);
       if (verdict.ok) {
         try {
-          face = this.face.build(landmarks, intrinsics, filterTime, inputs.irisDiameterMm, rawFace.iris);
+          face = this.face.build(landmarks, intrinsics, filterTime, inputs.irisDiameterMm, rawFace.iris, rawFace.earLobes);
         } catch {
           face = null;
         }

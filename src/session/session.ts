@@ -374,7 +374,7 @@ export class Session {
       const source = this.source;
       const sent = this.trackers.send(() => source.grab(), {
         face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops, handImages: needs.handImages && needs.hands > 0,
-        still: source.kind === 'image',
+        earLobes: needs.earLobes && needs.face, still: source.kind === 'image',
       }, () => this.clock.now());
       if (sent) this.sentGeneration = this.sourceGeneration;
     }

@@ -20,7 +20,7 @@ export type TrackerHostOptions = Omit<TrackerClientOptions, 'faceModelUrl' | 'ha
 
 export type ResolvedNeeds = Required<TrackerNeeds>;
 
-export const NO_NEEDS: ResolvedNeeds = Object.freeze({ face: false, hands: 0, segmentation: false, pose: false, handImages: false, optional: [] });
+export const NO_NEEDS: ResolvedNeeds = Object.freeze({ face: false, hands: 0, segmentation: false, pose: false, handImages: false, earLobes: false, optional: [] });
 
 /** The union of needs; a tracker stays optional only if every need that asks for it says it is. */
 export function unionNeeds(...all: readonly TrackerNeeds[]): ResolvedNeeds {
@@ -33,6 +33,7 @@ export function unionNeeds(...all: readonly TrackerNeeds[]): ResolvedNeeds {
     out.segmentation ||= !!n.segmentation;
     out.pose ||= !!n.pose;
     out.handImages ||= !!n.handImages;
+    out.earLobes ||= !!n.earLobes;
     for (const k of ['segmentation', 'pose'] as const) {
       if (n[k]) (n.optional?.includes(k) ? optional : required).add(k);
     }

@@ -33,6 +33,8 @@ import { applyMat3, mat3FromQuaternion, quaternionFromMat3 } from '../math/rotat
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
 import { CANONICAL_IRIS_MM, DEFAULT_IRIS_DIAMETER_MM, FACE, canonicalFace, headYawDeg } from './canonical-face.js';
 import { FaceScaleEstimator, estimateFacePose, faceScaleFromIris, facePoints, type IrisEdgePoints, type IrisSource } from './face-pose.js';
+import type { FaceEarLobes } from './ear-lobes.js';
+import { EarLobeTrack, type EarLobeModel } from './ear-lobe-track.js';
 import type { IrisEdgeFit } from './iris-edges.js';
 
 /** Image-fitted eyes needed before the edge median replaces the landmark median. */
@@ -108,6 +110,8 @@ class ScaleMedians {
 
 export interface FaceStateOptions {
   smoothing?: OneEuroOptions;
+  /** The head model's lobes (canonical mm): the depth at which lobes found on the image are placed. */
+  earLobeModel?: EarLobeModel;
 }
 
 export class FaceStateBuilder {
@@ -118,9 +122,11 @@ export class FaceStateBuilder {
   private source: IrisSource = 'landmarks';
   private previous: Pose | null = null;
   private lastQuaternion: [number, number, number, number] | null = null;
+  private readonly earLobes: EarLobeTrack | null;
 
   constructor(options: FaceStateOptions = {}) {
     this.filter = new OneEuroFilter({ minCutoff: 1.5, beta: 0.03, ...options.smoothing });
+    this.earLobes = options.earLobeModel ? new EarLobeTrack(options.earLobeModel) : null;
   }
 
   /** Forget the track (the face left the view): the next face starts fresh. */
@@ -136,14 +142,16 @@ export class FaceStateBuilder {
     this.edgeScale.reset();
     this.landmarkScale.reset();
     this.source = 'landmarks';
+    this.earLobes?.reset();
   }
 
   /**
    * @param landmarks 478 image points in source pixels
    * @param irisDiameterMm the shopper's horizontal visible iris diameter (11.7 mm unless measured)
    * @param iris the worker's image fit of both irises' horizontal limbus edges, when it ran
+   * @param earLobes the ear lobes the worker found on the frame, when an item asked for them
    */
-  build(landmarks: readonly Vec2[], k: Intrinsics, timeMs: number, irisDiameterMm: number, iris?: { right: IrisEdgeFit; left: IrisEdgeFit } | null): FaceState {
+  build(landmarks: readonly Vec2[], k: Intrinsics, timeMs: number, irisDiameterMm: number, iris?: { right: IrisEdgeFit; left: IrisEdgeFit } | null, earLobes?: FaceEarLobes): FaceState {
     const trusted = (fit: IrisEdgeFit | undefined): IrisEdgePoints | null => (fit && fit.ok ? { a: fit.a, b: fit.b, rows: fit.rowsUsed, residual: fit.residual } : null);
     const edges = { right: trusted(iris?.right), left: trusted(iris?.left) };
     const estimate = estimateFacePose(landmarks, k, this.previous ?? undefined, edges);
@@ -180,6 +188,7 @@ export class FaceStateBuilder {
       const seen = edge ? { x: (edge.a.x + edge.b.x) / 2, y: (edge.a.y + edge.b.y) / 2 } : landmarks[id]!;
       return backProject(k, seen, m.z * faceScale + pose.translation.z);
     };
+    if (earLobes) this.earLobes?.add(earLobes, pose, faceScale, k);
     return {
       landmarks,
       pose,
@@ -188,6 +197,7 @@ export class FaceStateBuilder {
       irisRight: irisAt(FACE.rightIrisCentre, estimate.eyes[0].rejected ? null : edges.right),
       irisLeft: irisAt(FACE.leftIrisCentre, estimate.eyes[1].rejected ? null : edges.left),
       score: Math.max(0, Math.min(1, 1 - estimate.rms / 20)),
+      ...(this.earLobes && (earLobes || !this.earLobes.empty) ? { earLobes: this.earLobes.current() } : {}),
     };
   }
 

@@ -1,5 +1,6 @@
 /** Messages between the page and the tracking worker. Plain data only (structured-clone safe). */
 import type { TryOnErrorCode } from '../core/errors.js';
+import type { FaceEarLobes } from './ear-lobes.js';
 import type { FaceIrisEdges } from './iris-edges.js';
 
 export type LightNormalization = 'auto' | 'on' | 'off';
@@ -53,6 +54,8 @@ export interface TrackerFrame {
   handImages?: boolean;
   /** Fit each face's horizontal iris edges on the image (the iris scale's ruler); on unless false. */
   irisEdges?: boolean;
+  /** Find each face's ear lobes on the image (`findFaceEarLobes`): when an item asks for them. */
+  earLobes?: boolean;
   /**
    * A frame of a still photo. MediaPipe's VIDEO mode smooths landmarks over time, so the wall-clock times
    * at which a photo's frames happen to be tracked would change its landmarks (a machine under load gave
@@ -74,6 +77,8 @@ export interface TrackedFace {
   landmarks: Float32Array;
   /** Sub-pixel horizontal limbus edges of both irises fitted on the frame (`fitIrisEdges`), with the time it took. */
   iris?: FaceIrisEdges;
+  /** The ear lobes found on the frame (source pixels), when asked for. */
+  earLobes?: FaceEarLobes;
 }
 
 export interface TrackedHand {

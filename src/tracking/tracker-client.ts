@@ -20,6 +20,8 @@ export interface TrackRequest {
   handCrops?: boolean;
   /** A finer grey crop of each hand, tracked as it is (items that read the hand's pixels). */
   handImages?: boolean;
+  /** Each face's ear lobes found on the frame (items that hang from them). */
+  earLobes?: boolean;
   /** A frame of a still photo: tracked on the worker's fixed still clock, so a photo gives the same result every time. */
   still?: boolean;
 }
@@ -222,7 +224,7 @@ export class TrackerClient {
       worker.postMessage({
         type: 'frame', id, timestamp, bitmap,
         face: what.face, hands: what.hands, segmentation: what.segmentation ?? false, pose: what.pose ?? false,
-        handCrops: what.handCrops ?? false, handImages: what.handImages ?? false, still: what.still ?? false,
+        handCrops: what.handCrops ?? false, handImages: what.handImages ?? false, earLobes: what.earLobes ?? false, still: what.still ?? false,
       }, [bitmap]);
     });
   }

@@ -1,21 +1,28 @@
 // Earrings on real photos through the viewer (dist/define.js, `npx rollup -c`): real MediaPipe, real WebGL,
 // the host's head occluder. Ground truth: the hand-labelled lobe points of test/fixtures/earlobe-labels.json
-// (how they were labelled is written there), not the plugin's anchors. The anchor (the piercing) is
+// (how they were labelled is written there; Biden's were labelled before the image lobe search existed),
+// not the plugin's anchors. The anchor (the piercing, from the lobe the tracker found on the image) is
 // projected with the frame's intrinsics and compared with the labelled piercing; the drawn stud (its pixels'
 // centroid) is compared too. On the three-quarter frame (yaw about 35 degrees: the most turned photo whose
 // lobes can be seen; none has 45) the far earring is hidden by the head occluder, and drawn without it (the
-// control). Screenshots (canvas over the photo) go to /tmp/shots/earrings-<case>.png.
+// control). On a photo whose ears are under the hair no lobe is found and the head model's stands in.
+// Screenshots (canvas over the photo) go to /tmp/shots/earrings-<case>.png.
 import { writeFile } from '@web/test-runner-commands';
 import '/dist/define.js';
-import { piercingCamera } from '/src/items/earrings/anchor.ts';
+import { lobeLocal, piercingCamera } from '/src/items/earrings/anchor.ts';
+import { headAnchorLocal } from '/src/render/head-anchors.ts';
 import { assert } from './helpers/assert.js';
 import { waitForEvent } from './helpers/events.js';
 import { loadImage } from './helpers/images.js';
 import { settle } from './helpers/viewer.js';
 
 const LABELS = await (await fetch('/test/fixtures/earlobe-labels.json')).json();
-/** Anchor tolerance, mm at the lobe's depth. Measured 7-18 mm (see the log): the generic head model's lobe and the photos' focal-length prior put the lobes too high and too far in on these faces; ears differ by several mm. Loose, but it fails a wrong side, a flipped frame or a lost anchor. */
-const TOLERANCE_MM = 20;
+/**
+ * Anchor tolerance, mm at the lobe's depth, for a lobe found on the image. Measured 0.7-5.8 mm on the seven
+ * labelled lobes (see the log); the labels' own precision is about 2 px, 1-2 mm on these frontal photos and
+ * 4 mm on the 640x480 video frame. The head model's lobe alone was 7-18 mm off.
+ */
+const TOLERANCE_MM = 8;
 const PIERCING = { x: 0, y: 0, z: 0 }; // the spec default (fit.piercing)
 
 const STUD = (id) => ({
@@ -122,11 +129,13 @@ function checkLobes(name, labels, drawn) {
     const label = labels[side];
     if (!label) continue;
     const a = anchorPx(side);
+    const measured = lobeLocal(viewer.frameState.face, side).measured;
+    if (!measured) failures.push(`${name} ${side}: the lobe was found on the image (face.earLobes ${JSON.stringify(viewer.frameState.face.earLobes)})`);
     const errPx = dist([a.x, a.y], label.piercing);
     const errMm = errPx * a.mmPerPx;
     const blob = drawn[side];
     const blobErrMm = blob.centroid ? dist(blob.centroid, label.piercing) * a.mmPerPx : Infinity;
-    out.push(`${name} ${side}: anchor (${a.x.toFixed(1)}, ${a.y.toFixed(1)}) vs label (${label.piercing}) ${errPx.toFixed(1)} px = ${errMm.toFixed(1)} mm from the labelled piercing (to the lobe bottom ${(dist([a.x, a.y], label.bottom) * a.mmPerPx).toFixed(1)} mm); drawn stud ${blob.count} px, centroid ${blobErrMm.toFixed(1)} mm off`);
+    out.push(`${name} ${side}${measured ? '' : ' (head model, NOT measured)'}: anchor (${a.x.toFixed(1)}, ${a.y.toFixed(1)}) vs label (${label.piercing}) ${errPx.toFixed(1)} px = ${errMm.toFixed(1)} mm from the labelled piercing (to the lobe bottom ${(dist([a.x, a.y], label.bottom) * a.mmPerPx).toFixed(1)} mm); drawn stud ${blob.count} px, centroid ${blobErrMm.toFixed(1)} mm off`);
     if (!(errMm <= TOLERANCE_MM)) failures.push(`${name} ${side} anchor within ${TOLERANCE_MM} mm of the label (${errMm.toFixed(1)} mm)`);
     if (!(blob.count > 0 && blobErrMm <= TOLERANCE_MM + 3)) failures.push(`${name} ${side} stud drawn at the lobe (${blobErrMm.toFixed(1)} mm)`);
   }
@@ -140,7 +149,7 @@ describe('earrings on photos', function () {
 
   it('anchors both lobes on frontal faces within the tolerance of the hand labels', async () => {
     const log = [];
-    for (const file of ['face_frontal_earrings_facepaint_cc0.png', 'face_frontal_obama_pd.jpg']) {
+    for (const file of ['face_frontal_earrings_facepaint_cc0.png', 'face_frontal_obama_pd.jpg', 'face_frontal_biden_pd.jpg']) {
       const labels = LABELS.images[file];
       await show(labels.path, STUD(`stud-${file}`));
       log.push(...checkLobes(file, labels, blobs()));
@@ -171,6 +180,25 @@ describe('earrings on photos', function () {
     if (!(withOccluder.right.count > 0.5 * bare.right.count)) failures.push('the near drop stays visible');
     await screenshot('turned-drops');
     await screenshot('turned-drops-no-occluder', { occluders: false });
+    assert(failures.length === 0, failures.join('; '));
+  });
+
+  it("where the ears are under the hair no lobe is found and the head model's lobe stands in", async () => {
+    const file = 'face_threequarter_backlit_cc0.png';
+    await show(LABELS.images[file].path, STUD('stud-hair'));
+    const face = viewer.frameState.face;
+    const log = [`${file}: face.earLobes ${JSON.stringify(face.earLobes)}`];
+    for (const side of ['left', 'right']) {
+      const { point, measured } = lobeLocal(face, side);
+      const model = headAnchorLocal(side === 'left' ? 'earLobeLeft' : 'earLobeRight');
+      if (measured) failures.push(`${file} ${side}: no lobe is found under the hair (found ${JSON.stringify(point)})`);
+      if (point.x !== model.x || point.y !== model.y || point.z !== model.z) failures.push(`${file} ${side}: the head model's lobe is used`);
+    }
+    const drawn = blobs();
+    log.push(`${file}: studs drawn ${drawn.left.count} and ${drawn.right.count} px (left, right)`);
+    console.log(log.join('\n'));
+    if (!(drawn.left.count + drawn.right.count > 0)) failures.push('the studs are still drawn, from the head model');
+    await screenshot('hair-studs');
     assert(failures.length === 0, failures.join('; '));
   });
 });

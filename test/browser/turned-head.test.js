@@ -17,8 +17,10 @@
 //     average adult's face scale (asserted), where its far eye read 1.21 and sank the beanie into the head.
 // The MediaPipe (SDK) yaw of each render is asserted within 8 degrees of the rendered yaw (seen: 0.3-4.1).
 // (c) earrings: at +-45 deg the far stud is hidden (the truth: its lobe is not visible) and the near one
-//     drawn, the SDK's piercing anchor and the drawn stud within 20 mm (earrings-photos.test.js's tolerance)
-//     of the transferred lobe label.
+//     drawn, the SDK's piercing anchor and the drawn stud within 20 mm of the transferred lobe label. Where
+//     the lobe is found on the render it is 1.8-6.8 mm off; the near lobe at +45 is not found there (the
+//     render's ear is a smeared texture inside the egg-shaped skull's outline) and the head model's stands
+//     in, 15.9 mm off: so 20 mm, not earrings-photos.test.js's 8.
 // (d) a live stream (canvas.captureStream, one session, no reset between views): frontal frames, then the
 //     head held at -45 degrees (the mirror side) for longer than
 //     the scale median's window: the face scale stays the frontal one (turned frames stop counting once

@@ -140,7 +140,8 @@ describe('validateEarrings', () => {
     const plugin = await loadItemPlugin('earrings');
     const stud = validateEarrings(spec({ style: 'stud' }));
     expect(stud.left.rig).toBeNull();
-    expect(plugin.needs(stud)).toEqual({ face: true });
+    // The face, and its ear lobes found on the image; no physics tracker: ammo.js loads with a rig.
+    expect(plugin.needs(stud)).toEqual({ face: true, earLobes: true });
     const drop = validateEarrings(spec({ style: 'drop' }));
     expect(drop.left.rig).toBeNull();
     expect(drop.left.hangsStill).toBe(false);

@@ -63,7 +63,7 @@ class FakeTracker implements Tracker {
   tracked = 0;
   hands = 0;
   /** What each frame asked of the tracker. */
-  asked: { handImages?: boolean; handCrops?: boolean; still?: boolean }[] = [];
+  asked: { handImages?: boolean; handCrops?: boolean; earLobes?: boolean; still?: boolean }[] = [];
   /** A model URL whose load fails (asset-load-failed naming it), as a missing file would. */
   failing: string | null = null;
   private frame = 0;
@@ -75,9 +75,9 @@ class FakeTracker implements Tracker {
     if (this.failing && urls.includes(this.failing)) throw new TryOnError('asset-load-failed', `HTTP 404 for ${this.failing}`, { url: this.failing });
     this.configured.push(tasks);
   }
-  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handImages?: boolean; handCrops?: boolean; still?: boolean }): Promise<TrackerResult> {
+  async track(_bitmap: ImageBitmap, timestamp: number, what: { face: boolean; hands: boolean; handImages?: boolean; handCrops?: boolean; earLobes?: boolean; still?: boolean }): Promise<TrackerResult> {
     this.tracked++;
-    this.asked.push({ handImages: what.handImages, handCrops: what.handCrops, still: what.still });
+    this.asked.push({ handImages: what.handImages, handCrops: what.handCrops, earLobes: what.earLobes, still: what.still });
     const f = sequence.frames[this.frame++ % sequence.frames.length]!;
     const faces = what.face
       ? [{ landmarks: Float32Array.from(f.landmarks.flatMap((p) => [p[0]!, p[1]!, p[2] ?? 0])) }]
@@ -317,6 +317,28 @@ describe('Session under a fake clock', () => {
     const after = tracker.asked.length;
     await run(clock, 4, 1000 / 60);
     expect(tracker.asked.slice(after).every((a) => a.handImages === false)).toBe(true);
+    session.dispose();
+  });
+
+  it('ear lobes are asked of the tracker only while a mounted item needs them, and only with the face', async () => {
+    const clock = new FakeClock();
+    const tracker = new FakeTracker();
+    const ev = events();
+    const { session, source } = makeSession(clock, tracker, ev);
+    session.setSource(source);
+    await session.mount({ type: 'probe-face', id: 'plain', needs: { face: true } }, (p) => p);
+    await run(clock, 4, 1000 / 60);
+    expect(tracker.asked.length).toBeGreaterThan(0);
+    expect(tracker.asked.every((a) => a.earLobes === false)).toBe(true);
+    await session.mount({ type: 'probe-face', id: 'earrings', needs: { face: true, earLobes: true } }, (p) => p, { add: true });
+    const from = tracker.asked.length;
+    await run(clock, 4, 1000 / 60);
+    expect(tracker.asked.length).toBeGreaterThan(from);
+    expect(tracker.asked.slice(from).every((a) => a.earLobes === true)).toBe(true);
+    session.unmount('earrings');
+    const after = tracker.asked.length;
+    await run(clock, 4, 1000 / 60);
+    expect(tracker.asked.slice(after).every((a) => a.earLobes === false)).toBe(true);
     session.dispose();
   });
 

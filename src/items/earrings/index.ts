@@ -17,7 +17,7 @@ export type {
   AxisLimit, EarSide, EarringDesign, EarringModel, EarringRig, EarringSize, EarringStyle, EarringsProduct, RigBody, RigBodyKind, RigBone, RigConstraint, RigShape,
 } from './spec.js';
 export { boneOrigins, defaultRig, parseRig, rigFor, validateEarrings } from './spec.js';
-export { earringFrame, piercingCamera } from './anchor.js';
+export { earringFrame, lobeLocal, piercingCamera } from './anchor.js';
 export { layoutRig, RigSimulation } from './rig.js';
 export type { RigFault, RigLayout } from './rig.js';
 
@@ -250,7 +250,8 @@ function sizeText(s: EarringSize): string {
 const earrings: ItemPlugin<EarringsProduct> = {
   type: 'earrings',
   validate: validateEarrings,
-  needs: () => ({ face: true }),
+  // The lobes are found on the image: the head model's lobe misses real ones by 7-18 mm.
+  needs: () => ({ face: true, earLobes: true }),
   sizes(product): SizeOption[] {
     return product.sizes.map((s) => ({ id: s.id, label: s.label, description: sizeText(s) }));
   },

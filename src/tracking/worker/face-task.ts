@@ -1,9 +1,11 @@
 /**
  * The face task: FaceLandmarker (478 landmarks with the iris points), VIDEO mode, one face; landmarks in
- * source pixels, and each face's horizontal iris edges fitted on the frame (the iris scale's ruler).
+ * source pixels, each face's horizontal iris edges fitted on the frame (the iris scale's ruler), and its
+ * ear lobes found on the frame when an item asks.
  */
 import { FaceLandmarker } from '@mediapipe/tasks-vision';
 import { landmarkToPixel } from '../../math/camera.js';
+import { findFaceEarLobes } from '../ear-lobes.js';
 import { fitFaceIrises } from '../iris-edges.js';
 import type { TrackedFace } from '../protocol.js';
 import type { FramePixels } from './frame-pixels.js';
@@ -29,7 +31,7 @@ export class FaceTask {
     return new FaceTask(landmarker, modelUrl);
   }
 
-  run(frame: FramePixels, timestamp: number, irisEdges: boolean): TrackedFace[] {
+  run(frame: FramePixels, timestamp: number, irisEdges: boolean, earLobes = false): TrackedFace[] {
     const { width, height } = frame;
     const result = this.landmarker.detectForVideo(frame.source, timestamp);
     const faces: TrackedFace[] = [];
@@ -39,6 +41,7 @@ export class FaceTask {
       const tracked: TrackedFace = { landmarks: out };
       // Landmarks are in pixels with pixel centres at integers (landmarkToPixel): pixel (i, j)'s centre is (i, j).
       if (irisEdges && lm.length >= 478) tracked.iris = fitFaceIrises(out, width, height, (box) => frame.eyePixels(box), 0);
+      if (earLobes && lm.length >= 478) tracked.earLobes = findFaceEarLobes(out, width, height, (box) => frame.boxPixels(box));
       faces.push(tracked);
     }
     return faces;

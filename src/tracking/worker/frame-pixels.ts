@@ -1,6 +1,7 @@
 /**
  * One frame as the tasks see it: the transferred ImageBitmap, and its pixels read once when a step needs
- * them (light normalisation, the mirrored frame for left hands, hand crops, the iris fit's eye boxes).
+ * them (light normalisation, the mirrored frame for left hands, hand crops, the iris fit's eye boxes, the
+ * ear-lobe search's boxes).
  * Canvases are reused from frame to frame.
  */
 import { LIGHT_DEFAULTS, meanLuma, normalizeLight } from '../light.js';
@@ -10,6 +11,7 @@ import type { LightNormalization } from '../protocol.js';
 let canvas: OffscreenCanvas | null = null;
 let context: OffscreenCanvasRenderingContext2D | null = null;
 let eyeContext: OffscreenCanvasRenderingContext2D | null = null;
+let boxContext: OffscreenCanvasRenderingContext2D | null = null;
 let mirrorBuffer: ImageData | null = null;
 let smallContext: OffscreenCanvasRenderingContext2D | null = null;
 
@@ -86,6 +88,28 @@ export class FramePixels {
     }
     eyeContext.drawImage(source, box.x, box.y, box.width, box.height, 0, 0, box.width, box.height);
     return eyePixelsOf(eyeContext.getImageData(0, 0, box.width, box.height).data, box.width, 0, 0, box.width, box.height);
+  }
+
+  /** RGBA pixels of a frame box (row-major, box.width wide), as the tasks see the frame; null without a 2D context. */
+  boxPixels(box: { x: number; y: number; width: number; height: number }): Uint8ClampedArray | null {
+    const source = this.source;
+    if (source instanceof ImageData) {
+      const out = new Uint8ClampedArray(box.width * box.height * 4);
+      for (let y = 0; y < box.height; y++) {
+        const from = ((box.y + y) * source.width + box.x) * 4;
+        out.set(source.data.subarray(from, from + box.width * 4), y * box.width * 4);
+      }
+      return out;
+    }
+    if (!boxContext) boxContext = new OffscreenCanvas(box.width, box.height).getContext('2d', { willReadFrequently: true });
+    if (!boxContext) return null;
+    const c = boxContext.canvas;
+    if (c.width < box.width || c.height < box.height) {
+      c.width = Math.max(c.width, box.width);
+      c.height = Math.max(c.height, box.height);
+    }
+    boxContext.drawImage(source, box.x, box.y, box.width, box.height, 0, 0, box.width, box.height);
+    return boxContext.getImageData(0, 0, box.width, box.height).data;
   }
 }
 

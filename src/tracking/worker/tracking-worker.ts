@@ -140,7 +140,7 @@ function track(frame: TrackerFrame): void {
   let poses: TrackedPose[] = [];
   let segmentation: TrackerResult['segmentation'] | null = null;
   const { face, hands: hand, segmentation: segmenter, pose } = tasks;
-  if (frame.face && face) faces = timed('face', () => face.run(pixels, timestamp, frame.irisEdges !== false));
+  if (frame.face && face) faces = timed('face', () => face.run(pixels, timestamp, frame.irisEdges !== false, !!frame.earLobes));
   if (frame.hands && hand) hands = timed('hands', () => hand.run(pixels, timestamp, !!frame.handCrops, !!frame.handImages));
   if (frame.segmentation && segmenter) segmentation = timed('segmentation', () => segmenter.run(pixels, timestamp));
   if (frame.pose && pose) poses = timed('pose', () => pose.run(pixels, timestamp));

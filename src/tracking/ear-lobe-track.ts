@@ -1,0 +1,100 @@
+/**
+ * This shopper's ear lobes in the head's own frame, from the lobes found on the image frame after frame
+ * (`findFaceEarLobes`). A lobe is part of the head: once measured where it stands out (a frontal or a
+ * near-side view), it follows the head at any pose, also where the image no longer shows it (a turned
+ * head's far ear, a hand over it).
+ *
+ * Each found piercing is back-projected to the depth of the head model's lobe under the frame's pose (the
+ * image gives where along the ray, the model how deep), taken into the head's frame (canonical-face mm, as
+ * the head model's anchors) and kept per side; the estimate is the per-axis median of the last
+ * `EAR_LOBE_WINDOW` of them. A lobe on an ear turned away from the camera is not taken (its outline is the
+ * head's, not the ear's).
+ */
+import { backProject } from '../math/camera.js';
+import type { Intrinsics, Pose, Vec3 } from '../math/types.js';
+import type { EarSideName, FaceEarLobes } from './ear-lobes.js';
+
+/** How many found lobes a side's median is taken over. */
+export const EAR_LOBE_WINDOW = 15;
+
+/**
+ * An ear counts as seen while its outward side normal is turned away from the camera's axis by at most
+ * this much (sine of 8 degrees). Beyond, the far ear's outline is the cheek's: on a head rendered turned
+ * 15 degrees (test/browser/turned-head.test.js) the far lobe is hidden and the search found an outline
+ * 24 mm from it.
+ */
+const MIN_FACING = -Math.sin((8 * Math.PI) / 180);
+
+/** The head model's lobes (canonical mm, x to the subject's left): the depth the image lobes are placed at. */
+export interface EarLobeModel {
+  readonly right: Vec3;
+  readonly left: Vec3;
+}
+
+export interface EarLobesLocal {
+  readonly right: Vec3 | null;
+  readonly left: Vec3 | null;
+}
+
+export class EarLobeTrack {
+  private readonly found: Record<EarSideName, Vec3[]> = { right: [], left: [] };
+
+  constructor(private readonly model: EarLobeModel) {}
+
+  /** Adds the lobes found on one frame, placed with the frame's smoothed pose and face scale. */
+  add(lobes: FaceEarLobes, pose: Pose, modelScale: number, k: Intrinsics): void {
+    const R = pose.rotation, t = pose.translation;
+    for (const side of ['right', 'left'] as const) {
+      const seen = lobes[side];
+      if (!seen) continue;
+      const m = this.model[side];
+      const p = {
+        x: R[0]! * m.x * modelScale + R[1]! * m.y * modelScale + R[2]! * m.z * modelScale + t.x,
+        y: R[3]! * m.x * modelScale + R[4]! * m.y * modelScale + R[5]! * m.z * modelScale + t.y,
+        z: R[6]! * m.x * modelScale + R[7]! * m.y * modelScale + R[8]! * m.z * modelScale + t.z,
+      };
+      if (!(p.z > 0)) continue;
+      // The ear's outward normal (the head's +x for the left ear, -x for the right: a rotation column)
+      // against the camera's viewing axis: the yaw towards or away from that ear. Along the axis, not towards
+      // the camera's centre: a frontal face's outline shows both ears at any distance.
+      const facing = -(side === 'left' ? 1 : -1) * R[6]!;
+      if (facing < MIN_FACING) continue;
+      const c = backProject(k, seen.piercing, p.z);
+      const dx = c.x - t.x, dy = c.y - t.y, dz = c.z - t.z;
+      // Into the head's frame: R transposed, then canonical units.
+      const local = {
+        x: (R[0]! * dx + R[3]! * dy + R[6]! * dz) / modelScale,
+        y: (R[1]! * dx + R[4]! * dy + R[7]! * dz) / modelScale,
+        z: (R[2]! * dx + R[5]! * dy + R[8]! * dz) / modelScale,
+      };
+      const list = this.found[side];
+      list.push(local);
+      if (list.length > EAR_LOBE_WINDOW) list.shift();
+    }
+  }
+
+  /** Per side, the median lobe so far (canonical mm in the head's frame), or null before one was found. */
+  current(): EarLobesLocal {
+    return { right: medianPoint(this.found.right), left: medianPoint(this.found.left) };
+  }
+
+  get empty(): boolean {
+    return this.found.right.length === 0 && this.found.left.length === 0;
+  }
+
+  /** Forget the lobes (another shopper, another photo). */
+  reset(): void {
+    this.found.right = [];
+    this.found.left = [];
+  }
+}
+
+function medianPoint(points: readonly Vec3[]): Vec3 | null {
+  if (points.length === 0) return null;
+  const med = (v: number[]) => {
+    v.sort((a, b) => a - b);
+    const m = v.length >> 1;
+    return v.length % 2 ? v[m]! : (v[m - 1]! + v[m]!) / 2;
+  };
+  return { x: med(points.map((p) => p.x)), y: med(points.map((p) => p.y)), z: med(points.map((p) => p.z)) };
+}
