@@ -10,7 +10,6 @@ import type { LightNormalization } from '../protocol.js';
 
 let canvas: OffscreenCanvas | null = null;
 let context: OffscreenCanvasRenderingContext2D | null = null;
-let eyeContext: OffscreenCanvasRenderingContext2D | null = null;
 let boxContext: OffscreenCanvasRenderingContext2D | null = null;
 let mirrorBuffer: ImageData | null = null;
 let smallContext: OffscreenCanvasRenderingContext2D | null = null;
@@ -79,15 +78,8 @@ export class FramePixels {
   eyePixels(box: { x: number; y: number; width: number; height: number }): EyePixels | null {
     const source = this.source;
     if (source instanceof ImageData) return eyePixelsOf(source.data, source.width, box.x, box.y, box.width, box.height);
-    if (!eyeContext) eyeContext = new OffscreenCanvas(box.width, box.height).getContext('2d', { willReadFrequently: true });
-    if (!eyeContext) return null;
-    const c = eyeContext.canvas;
-    if (c.width < box.width || c.height < box.height) {
-      c.width = Math.max(c.width, box.width);
-      c.height = Math.max(c.height, box.height);
-    }
-    eyeContext.drawImage(source, box.x, box.y, box.width, box.height, 0, 0, box.width, box.height);
-    return eyePixelsOf(eyeContext.getImageData(0, 0, box.width, box.height).data, box.width, 0, 0, box.width, box.height);
+    const data = drawnBox(source, box);
+    return data && eyePixelsOf(data, box.width, 0, 0, box.width, box.height);
   }
 
   /** RGBA pixels of a frame box (row-major, box.width wide), as the tasks see the frame; null without a 2D context. */
@@ -101,16 +93,21 @@ export class FramePixels {
       }
       return out;
     }
-    if (!boxContext) boxContext = new OffscreenCanvas(box.width, box.height).getContext('2d', { willReadFrequently: true });
-    if (!boxContext) return null;
-    const c = boxContext.canvas;
-    if (c.width < box.width || c.height < box.height) {
-      c.width = Math.max(c.width, box.width);
-      c.height = Math.max(c.height, box.height);
-    }
-    boxContext.drawImage(source, box.x, box.y, box.width, box.height, 0, 0, box.width, box.height);
-    return boxContext.getImageData(0, 0, box.width, box.height).data;
+    return drawnBox(source, box);
   }
+}
+
+/** A box of the bitmap drawn alone into a small reused canvas (grown as needed): its RGBA pixels, or null without a 2D context. */
+function drawnBox(bitmap: ImageBitmap, box: { x: number; y: number; width: number; height: number }): Uint8ClampedArray | null {
+  if (!boxContext) boxContext = new OffscreenCanvas(box.width, box.height).getContext('2d', { willReadFrequently: true });
+  if (!boxContext) return null;
+  const c = boxContext.canvas;
+  if (c.width < box.width || c.height < box.height) {
+    c.width = Math.max(c.width, box.width);
+    c.height = Math.max(c.height, box.height);
+  }
+  boxContext.drawImage(bitmap, box.x, box.y, box.width, box.height, 0, 0, box.width, box.height);
+  return boxContext.getImageData(0, 0, box.width, box.height).data;
 }
 
 /**
