@@ -6,7 +6,7 @@
 import type { TrackingState } from '../core/events.js';
 import type { BodyState, FaceState, FrameState, HandScaleInfo, IntrinsicsSource, ScaleInfo, SegmentationMask, ShopperMeasurements } from '../core/frame-state.js';
 import type { Intrinsics, Vec2, Vec3 } from '../math/types.js';
-import { headAnchorLocal } from '../render/head-anchors.js';
+import type { EarLobeTrack } from '../tracking/ear-lobe-track.js';
 import { FaceStateBuilder, PRIOR_FACE_SCALE_ERROR } from '../tracking/face-state.js';
 import { gateFace, type FaceGateOptions } from '../tracking/face-gate.js';
 import { HandTracker } from '../tracking/hand/hand-tracks.js';
@@ -55,7 +55,7 @@ const toMillimetres = (a: Float32Array): Vec3[] => {
 };
 
 export class FrameBuilder {
-  private readonly face = new FaceStateBuilder({ earLobeModel: { right: headAnchorLocal('earLobeRight'), left: headAnchorLocal('earLobeLeft') } });
+  private readonly face = new FaceStateBuilder();
   private readonly hands = new HandTracker();
   /** Consecutive frames with a gated face: a face must persist before it is shown. */
   private faceStreak = 0;
@@ -65,6 +65,11 @@ export class FrameBuilder {
 
   get tracking(): TrackingState {
     return this.state;
+  }
+
+  /** Keep the shopper's ear lobes with `track` (`FaceStateBuilder.useEarLobes`). */
+  useEarLobes(track: EarLobeTrack): void {
+    this.face.useEarLobes(track);
   }
 
   /** Forget the face's measured scale and filters (a new source, or a new scale reference). */

@@ -121,6 +121,8 @@ export class Session {
   private drawnAt = -Infinity;
   private handOcclusion = true;
   private gltf: Promise<{ loadAsync(url: string): Promise<{ scene: Group }> }> | null = null;
+  /** The ear-lobe track, loaded the first time an item asks for the lobes (only earrings do). */
+  private earLobeTrack: Promise<void> | null = null;
   private readonly lastFitAt = new Map<string, number>();
   /** The task-clock time of the last tracker result (fit events are spaced on it). */
   private lastTaskTime = 0;
@@ -367,9 +369,24 @@ export class Session {
     this.loop.stop();
   }
 
+  /**
+   * The ear-lobe track and the head model's lobes it places found lobes at, by dynamic import: a page that
+   * never mounts earrings does not download them. The lobes found before it arrives (a frame or two) are not kept.
+   */
+  private async loadEarLobeTrack(): Promise<void> {
+    try {
+      const [{ EarLobeTrack }, { headAnchorLocal }] = await Promise.all([import('../tracking/ear-lobe-track.js'), import('../render/head-anchors.js')]);
+      this.builder.useEarLobes(new EarLobeTrack({ right: headAnchorLocal('earLobeRight'), left: headAnchorLocal('earLobeLeft') }));
+    } catch (e) {
+      // Reported once (not retried every frame); the earrings still hang, from the head model's lobes.
+      this.hooks.onError(toTryOnError(e, 'asset-load-failed', 'Could not load the ear-lobe measurement; earrings hang from the average head\'s lobes.'));
+    }
+  }
+
   /** One display frame: send a frame to the tracker if it is free, step the items, render. */
   private tick(elapsedSeconds: number): void {
     const needs = this.needs();
+    if (needs.earLobes && !this.earLobeTrack) this.earLobeTrack = this.loadEarLobeTrack();
     if (this.source && anyNeeds(needs)) {
       const source = this.source;
       const sent = this.trackers.send(() => source.grab(), {

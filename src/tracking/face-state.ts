@@ -34,7 +34,7 @@ import type { Intrinsics, Pose, Vec2, Vec3 } from '../math/types.js';
 import { CANONICAL_IRIS_MM, DEFAULT_IRIS_DIAMETER_MM, FACE, canonicalFace, headYawDeg } from './canonical-face.js';
 import { FaceScaleEstimator, estimateFacePose, faceScaleFromIris, facePoints, type IrisEdgePoints, type IrisSource } from './face-pose.js';
 import type { FaceEarLobes } from './ear-lobes.js';
-import { EarLobeTrack, type EarLobeModel } from './ear-lobe-track.js';
+import type { EarLobeTrack } from './ear-lobe-track.js';
 import type { IrisEdgeFit } from './iris-edges.js';
 
 /** Image-fitted eyes needed before the edge median replaces the landmark median. */
@@ -110,8 +110,6 @@ class ScaleMedians {
 
 export interface FaceStateOptions {
   smoothing?: OneEuroOptions;
-  /** The head model's lobes (canonical mm): the depth at which lobes found on the image are placed. */
-  earLobeModel?: EarLobeModel;
 }
 
 export class FaceStateBuilder {
@@ -122,11 +120,19 @@ export class FaceStateBuilder {
   private source: IrisSource = 'landmarks';
   private previous: Pose | null = null;
   private lastQuaternion: [number, number, number, number] | null = null;
-  private readonly earLobes: EarLobeTrack | null;
+  private earLobes: EarLobeTrack | null = null;
 
   constructor(options: FaceStateOptions = {}) {
     this.filter = new OneEuroFilter({ minCutoff: 1.5, beta: 0.03, ...options.smoothing });
-    this.earLobes = options.earLobeModel ? new EarLobeTrack(options.earLobeModel) : null;
+  }
+
+  /**
+   * Keep this shopper's ear lobes (`FaceState.earLobes`) with `track`, from the lobes the worker finds. Given
+   * once an item asks for them (the session loads the track and the head model's lobes lazily: only earrings
+   * need them); until then found lobes are not kept.
+   */
+  useEarLobes(track: EarLobeTrack | null): void {
+    this.earLobes = track;
   }
 
   /** Forget the track (the face left the view): the next face starts fresh. */
