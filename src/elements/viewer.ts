@@ -23,7 +23,7 @@ import type { CardScaleOptions, CardScaleResult, HandScaleResult } from './card-
 import { OBSERVED_ATTRIBUTES, attributeOwner, defineAttributeProperties, type MirrorOption, type ViewerStatus } from './viewer/attributes.js';
 import { createViewerContext, createViewerSession, type ViewerContext } from './viewer/controller.js';
 import type { MeasurementsChange } from './viewer/measurements-controller.js';
-import { takeSnapshot, type SnapshotOptions } from './viewer/snapshot.js';
+import type { SnapshotOptions } from './viewer/snapshot.js';
 import { TEMPLATE } from './viewer/template.js';
 
 export type { ViewerStatus } from './viewer/attributes.js';
@@ -310,7 +310,10 @@ export class TryOnViewer extends ElementBase {
    * unless `mirror` says otherwise. Rejects with `invalid-argument` (nothing shown yet, a bad option),
    * `not-mounted`, `unknown-size` or `webgl-unavailable` (context lost).
    */
-  snapshot(options?: SnapshotOptions): Promise<Blob> { return takeSnapshot(this.ctx, options); }
+  snapshot(options?: SnapshotOptions): Promise<Blob> {
+    // Loaded on the first snapshot: most pages never take one.
+    return import('./viewer/snapshot.js').then((m) => m.takeSnapshot(this.ctx, options));
+  }
 
   /**
    * Freezes the camera's current frame as a photo (photo mode on a blob URL in `src`; nothing is

@@ -15,7 +15,7 @@ import { cameraKey, createProfileStore, toIntrinsics, type CalibrationProfile, t
 import { MAX_STORED_HAND_VIEWS } from '../../storage/schema.js';
 import { DEFAULT_IRIS_DIAMETER_MM, IRIS_DIAMETER_SD_MM } from '../../tracking/canonical-face.js';
 import { runCalibrationFlow, type CalibrateOptions, type CalibrationResult } from '../calibration-flow.js';
-import { runCardCalibrationFlow, type CardCalibrateOptions, type CardCalibrationResult } from '../card-calibration-flow.js';
+import type { CardCalibrateOptions, CardCalibrationResult } from '../card-calibration-flow.js';
 import { runCardFlow, runHandCardFlow, type CardFlowHost, type CardScaleOptions, type CardScaleResult, type HandScaleResult } from '../card-flow.js';
 import { isVideoUrl } from '../frame-sources.js';
 import { readAttribute, reflectState } from './attributes.js';
@@ -239,6 +239,8 @@ export class CalibrationController {
     const canvas = document.createElement('canvas');
     let lastTime = -1;
     try {
+      // The card flow's overlay loads with it: only shoppers who ask for the card's precision download it.
+      const { runCardCalibrationFlow } = await import('../card-calibration-flow.js');
       const result = await runCardCalibrationFlow(
         {
           container: this.container(),
