@@ -25,7 +25,8 @@ export interface TrackerNeeds {
   /**
    * This shopper's ear lobes, found on the image (`FaceState.earLobes`), for items that hang from them
    * (earrings). Costs a read-back of two boxes beside the jaw and a colour search in the worker (0.2-4 ms
-   * a frame, growing with the face's size: docs/items/earrings.md); only with `face`.
+   * a frame, growing with the face's size: docs/items/earrings.md), on every frame for the first 30 after
+   * a new source and then on every 10th; only with `face`.
    */
   earLobes?: boolean;
   /**

@@ -72,6 +72,11 @@ export class FrameBuilder {
     this.face.useEarLobes(track);
   }
 
+  /** Whether to ask the tracker for ear lobes on the frame numbered `frameNumber` (`FaceStateBuilder.wantsEarLobes`). */
+  wantsEarLobes(frameNumber: number): boolean {
+    return this.face.wantsEarLobes(frameNumber);
+  }
+
   /** Forget the face's measured scale and filters (a new source, or a new scale reference). */
   reset(): void {
     this.face.reset();

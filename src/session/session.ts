@@ -109,6 +109,8 @@ export class Session {
   /** Counts setSource calls; the frame in flight was grabbed under `sentGeneration` (one frame is in flight at a time). */
   private sourceGeneration = 0;
   private sentGeneration = -1;
+  /** Frames sent to the tracker (the ear-lobe search's thinning counts them). */
+  private sentFrames = 0;
   private readonly headOccluder = createHeadOccluder();
   private readonly handOccluder = new HandOccluder();
   private trackingState: TrackingState = 'idle';
@@ -391,9 +393,12 @@ export class Session {
       const source = this.source;
       const sent = this.trackers.send(() => source.grab(), {
         face: needs.face, hands: needs.hands > 0, segmentation: needs.segmentation, pose: needs.pose, handCrops: this.handCrops, handImages: needs.handImages && needs.hands > 0,
-        earLobes: needs.earLobes && needs.face, still: source.kind === 'image',
+        earLobes: needs.earLobes && needs.face && this.builder.wantsEarLobes(this.sentFrames), still: source.kind === 'image',
       }, () => this.clock.now());
-      if (sent) this.sentGeneration = this.sourceGeneration;
+      if (sent) {
+        this.sentGeneration = this.sourceGeneration;
+        this.sentFrames++;
+      }
     }
     const stepped = this.items.step(elapsedSeconds) > 0;
     if (stepped) this.scene.root.updateMatrixWorld(true);

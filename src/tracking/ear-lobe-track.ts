@@ -18,6 +18,14 @@ import type { EarSideName, FaceEarLobes } from './ear-lobes.js';
 export const EAR_LOBE_WINDOW = 15;
 
 /**
+ * The search runs on every frame for this many searched frames after a reset, then on every
+ * `EAR_LOBE_LATER_EVERY`-th: the lobes are part of the head, so once measured they change only when the
+ * shopper does, and the search's 1-4 ms a frame is spent where it tells something.
+ */
+export const EAR_LOBE_FULL_RATE_FRAMES = 30;
+export const EAR_LOBE_LATER_EVERY = 10;
+
+/**
  * An ear counts as seen while its outward side normal is turned away from the camera's axis by at most
  * this much (sine of 8 degrees). Beyond, the far ear's outline is the cheek's: on a head rendered turned
  * 15 degrees (test/browser/turned-head.test.js) the far lobe is hidden and the search found an outline
@@ -38,11 +46,13 @@ export interface EarLobesLocal {
 
 export class EarLobeTrack {
   private readonly found: Record<EarSideName, Vec3[]> = { right: [], left: [] };
+  private searchedFrames = 0;
 
   constructor(private readonly model: EarLobeModel) {}
 
   /** Adds the lobes found on one frame, placed with the frame's smoothed pose and face scale. */
   add(lobes: FaceEarLobes, pose: Pose, modelScale: number, k: Intrinsics): void {
+    this.searchedFrames++;
     const R = pose.rotation, t = pose.translation;
     for (const side of ['right', 'left'] as const) {
       const seen = lobes[side];
@@ -82,10 +92,21 @@ export class EarLobeTrack {
     return this.found.right.length === 0 && this.found.left.length === 0;
   }
 
+  /** Frames whose search results were added since the last reset (found or not). */
+  get searched(): number {
+    return this.searchedFrames;
+  }
+
+  /** Whether the frame numbered `frameNumber` (any running count) should be searched: every frame at first, then every `EAR_LOBE_LATER_EVERY`-th. */
+  wants(frameNumber: number): boolean {
+    return this.searchedFrames < EAR_LOBE_FULL_RATE_FRAMES || frameNumber % EAR_LOBE_LATER_EVERY === 0;
+  }
+
   /** Forget the lobes (another shopper, another photo). */
   reset(): void {
     this.found.right = [];
     this.found.left = [];
+    this.searchedFrames = 0;
   }
 }
 

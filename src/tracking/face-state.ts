@@ -135,6 +135,11 @@ export class FaceStateBuilder {
     this.earLobes = track;
   }
 
+  /** Whether to search the frame numbered `frameNumber` for ear lobes (`EarLobeTrack.wants`; every frame until a track is given). */
+  wantsEarLobes(frameNumber: number): boolean {
+    return this.earLobes?.wants(frameNumber) ?? true;
+  }
+
   /** Forget the track (the face left the view): the next face starts fresh. */
   lost(): void {
     this.previous = null;

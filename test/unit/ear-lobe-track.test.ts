@@ -3,7 +3,7 @@
  * head. Truth: a lobe of known head-frame position, projected through a known camera at known poses; the
  * earrings' anchor then takes the measured lobe where it is plausible (anchor.ts).
  */
-import { EAR_LOBE_WINDOW, EarLobeTrack } from '../../src/tracking/ear-lobe-track.js';
+import { EAR_LOBE_FULL_RATE_FRAMES, EAR_LOBE_LATER_EVERY, EAR_LOBE_WINDOW, EarLobeTrack } from '../../src/tracking/ear-lobe-track.js';
 import { lobeLocal, MAX_LOBE_OFFSET_MM, piercingCamera } from '../../src/items/earrings/anchor.js';
 import { headAnchorLocal } from '../../src/render/head-anchors.js';
 import type { Intrinsics, Pose, Vec3 } from '../../src/math/types.js';
@@ -105,6 +105,17 @@ describe('EarLobeTrack', () => {
     track.reset();
     expect(track.empty).toBe(true);
     expect(track.current()).toEqual({ right: null, left: null });
+  });
+
+  it('asks for every frame at first, then for every EAR_LOBE_LATER_EVERY-th; a reset asks for every frame again', () => {
+    const track = new EarLobeTrack(MODEL);
+    const asked = (from: number) => Array.from({ length: 20 }, (_, i) => from + i).filter((n) => track.wants(n)).length;
+    expect(asked(0)).toBe(20);
+    for (let i = 0; i < EAR_LOBE_FULL_RATE_FRAMES; i++) track.add({ right: null, left: null, ms: 0 }, pose(0), SCALE, K);
+    expect(track.searched).toBe(EAR_LOBE_FULL_RATE_FRAMES);
+    expect(asked(100)).toBe(20 / EAR_LOBE_LATER_EVERY);
+    track.reset();
+    expect(asked(100)).toBe(20);
   });
 });
 
