@@ -14,6 +14,7 @@ import { object, type SpecWarning } from '../items/spec-validation.js';
 import { FixedStepper } from '../physics/fixed-step.js';
 import type { PhysicsWorld } from '../physics/world.js';
 import { unionNeeds, type ResolvedNeeds } from './tracker-host.js';
+import { median } from '../math/median.js';
 
 /** Frames over which fit measurements are medians (landmarks jitter by a pixel or two from frame to frame). */
 export const FIT_WINDOW = 15;
@@ -69,11 +70,6 @@ export interface MountOptions {
   add?: boolean;
 }
 
-const median = (values: readonly number[]): number => {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  return sorted.length % 2 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
-};
 
 function disposeWorld(world: Promise<PhysicsWorld> | null): void {
   world?.then((w) => w.dispose(), () => {});

@@ -11,6 +11,9 @@
  * head's, not the ear's).
  */
 import { backProject } from '../math/camera.js';
+import { median } from '../math/median.js';
+import { applyMat3, transpose3 } from '../math/rotation.js';
+import { add3, scale3, sub3 } from '../math/vec.js';
 import type { Intrinsics, Pose, Vec3 } from '../math/types.js';
 import type { EarSideName, FaceEarLobes } from './ear-lobes.js';
 
@@ -57,26 +60,15 @@ export class EarLobeTrack {
     for (const side of ['right', 'left'] as const) {
       const seen = lobes[side];
       if (!seen) continue;
-      const m = this.model[side];
-      const p = {
-        x: R[0]! * m.x * modelScale + R[1]! * m.y * modelScale + R[2]! * m.z * modelScale + t.x,
-        y: R[3]! * m.x * modelScale + R[4]! * m.y * modelScale + R[5]! * m.z * modelScale + t.y,
-        z: R[6]! * m.x * modelScale + R[7]! * m.y * modelScale + R[8]! * m.z * modelScale + t.z,
-      };
+      const p = add3(applyMat3(R, scale3(this.model[side], modelScale)), t);
       if (!(p.z > 0)) continue;
       // The ear's outward normal (the head's +x for the left ear, -x for the right: a rotation column)
       // against the camera's viewing axis: the yaw towards or away from that ear. Along the axis, not towards
       // the camera's centre: a frontal face's outline shows both ears at any distance.
       const facing = -(side === 'left' ? 1 : -1) * R[6]!;
       if (facing < MIN_FACING) continue;
-      const c = backProject(k, seen.piercing, p.z);
-      const dx = c.x - t.x, dy = c.y - t.y, dz = c.z - t.z;
       // Into the head's frame: R transposed, then canonical units.
-      const local = {
-        x: (R[0]! * dx + R[3]! * dy + R[6]! * dz) / modelScale,
-        y: (R[1]! * dx + R[4]! * dy + R[7]! * dz) / modelScale,
-        z: (R[2]! * dx + R[5]! * dy + R[8]! * dz) / modelScale,
-      };
+      const local = scale3(applyMat3(transpose3(R), sub3(backProject(k, seen.piercing, p.z), t)), 1 / modelScale);
       const list = this.found[side];
       list.push(local);
       if (list.length > EAR_LOBE_WINDOW) list.shift();
@@ -112,10 +104,5 @@ export class EarLobeTrack {
 
 function medianPoint(points: readonly Vec3[]): Vec3 | null {
   if (points.length === 0) return null;
-  const med = (v: number[]) => {
-    v.sort((a, b) => a - b);
-    const m = v.length >> 1;
-    return v.length % 2 ? v[m]! : (v[m - 1]! + v[m]!) / 2;
-  };
-  return { x: med(points.map((p) => p.x)), y: med(points.map((p) => p.y)), z: med(points.map((p) => p.z)) };
+  return { x: median(points.map((p) => p.x)), y: median(points.map((p) => p.y)), z: median(points.map((p) => p.z)) };
 }

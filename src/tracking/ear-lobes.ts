@@ -26,6 +26,8 @@
  * in the tracking worker on two small RGBA boxes a frame.
  */
 import type { Vec2 } from '../math/types.js';
+import { det3, inverse3 } from '../math/linalg.js';
+import { median } from '../math/median.js';
 
 /** An RGBA block of a frame: pixel (i, j)'s centre lies at (x0 + i, y0 + j) in landmark coordinates. */
 export interface RgbaBlock {
@@ -170,12 +172,9 @@ function colourModel(samples: readonly Float64Array[]): ColourModel | null {
   const C = [0, 0, 0, 0, 0, 0, 0, 0, 0];
   for (const s of samples) for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) C[i * 3 + j] += ((s[i]! - m[i]) * (s[j]! - m[j])) / (n - 1);
   for (let c = 0; c < 3; c++) C[c * 4] += VARIANCE_FLOOR[c]!;
-  const [a, b, c, d, e, f, g, h, k] = C as [number, number, number, number, number, number, number, number, number];
-  const A = e * k - f * h, B = -(d * k - f * g), Cc = d * h - e * g;
-  const det = a * A + b * B + c * Cc;
+  const det = det3(C);
   if (!(det > 0)) return null;
-  const inv = [A, -(b * k - c * h), b * f - c * e, B, a * k - c * g, -(a * f - c * d), Cc, -(a * h - b * g), a * e - b * d].map((v) => v / det);
-  return { mean: m, inv, logDet: Math.log(det) };
+  return { mean: m, inv: inverse3(C), logDet: Math.log(det) };
 }
 
 function mahalanobis2(m: ColourModel, v: ArrayLike<number>): number {
@@ -315,12 +314,6 @@ function headRuns(head: Uint8Array, ts: readonly number[], u: number): { from: n
     i = j;
   }
   return runs.filter((r) => r.to - r.from >= SEARCH.minRun * u);
-}
-
-function median(values: readonly number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
 }
 
 /**

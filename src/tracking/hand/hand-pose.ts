@@ -17,6 +17,7 @@ import { backProject } from '../../math/camera.js';
 import { solvePnp } from '../../math/pnp.js';
 import type { Intrinsics, Pose, Vec2, Vec3 } from '../../math/types.js';
 import { HAND, HAND_PALM } from './landmarks.js';
+import { median } from '../../math/median.js';
 
 /**
  * PnP weight per landmark. The palm points (0, 1, 5, 9, 13, 17) are the rigid part of the hand and the
@@ -120,12 +121,6 @@ function weightedRms(r: readonly number[], w: readonly number[]): number {
   let s = 0, ws = 0;
   for (let i = 0; i < r.length; i++) { s += w[i]! * r[i]! * r[i]!; ws += w[i]!; }
   return Math.sqrt(s / ws);
-}
-
-function median(values: number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
 }
 
 /**
