@@ -1,14 +1,14 @@
 // The ring on the rendered rigged hand (helpers/hand-render.js: the WebXR generic right hand with a forearm,
 // posed at a known pose, rendered through a known K): the real HandLandmarker on the pixels, the SDK's hand
-// tracker with a known scale (the rendered hand's size over MediaPipe's world landmarks, as a card would
-// give), then the ring's placement and breadth against the truth: the rig's joints (MCP and PIP of the ring
+// tracker with the scale a card flat beside the fingers gives (helpers/hand-render.js `cardPlaneFactor`: the
+// card flow's own rule with the card's pose known exactly), then the ring's placement and breadth against the truth: the rig's joints (MCP and PIP of the ring
 // finger, the band at 0.5 between them) and the skinned mesh's own cross-section there (vertices skinned
 // mainly to the ring finger's proximal phalanx, within 3 mm of the band's plane, their extent across the
 // view). No ground truth comes from the ring's code.
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
-import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv } from './helpers/hand-render.js';
+import { cameraFromK, cardPlaneFactor, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv } from './helpers/hand-render.js';
 import { HandTracker } from '/src/tracking/hand/hand-tracks.ts';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { placeRing } from '/src/items/ring/placement.ts';
@@ -26,10 +26,13 @@ const unit = (a) => { const l = len(a); return { x: a.x / l, y: a.y / l, z: a.z 
 
 describe('ring on the rendered rigged hand (known pose, K and scale)', function () {
   this.timeout(600000);
-  // The issue asks for 3 mm, 10 degrees, 0.5 mm and one US size; measured (docs/items/ring.md) the SDK is
-  // far from that on this hand (position 8-48 mm, breadth -4.6 to +4.9 mm), so this test asserts only what
-  // holds (the side facing the camera, the band on the finger in the image within one finger breadth, the
-  // axis within 20 degrees) and logs the rest, to be tightened when the causes are fixed.
+  // The issue asks for 3 mm, 10 degrees, 0.5 mm and one US size against the rig; measured (docs/items/ring.md)
+  // the SDK is far from that on this hand (position 3.8-14.7 mm, breadth -2.8 to -2.0 mm), and the cause is
+  // where MediaPipe puts this rendered hand's landmarks (its ring-finger MCP 11-34 px distal of the rig's
+  // joint, logged as mcpLandmarkPx), not the ring's steps. So this test asserts what the ring's steps must
+  // get right (the side facing the camera, the band on the finger in the image within one finger breadth,
+  // the axis within 20 degrees, the edges within 6 % of the mesh's breadth where the sections lie) and logs
+  // the rest.
   it('measures position, axis, breadth and size against the truth (the issue\'s bounds are not met: logged)', async () => {
     const { vision, fileset } = await loadVision();
     const landmarker = await vision.HandLandmarker.createFromOptions(fileset, { baseOptions: { modelAssetPath: MODELS.hand, delegate: 'CPU' }, runningMode: 'IMAGE', numHands: 1 });
@@ -57,20 +60,31 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       const joints = hand.jointsCanonical();
       const truth = MP.map((n) => toCv(joints.get(n).clone().applyMatrix4(hand.object.matrixWorld)));
       const world = wl.map((p) => ({ x: p.x * 1000, y: p.y * 1000, z: p.z * 1000 }));
-      // The known scale: the rendered hand's palm over MediaPipe's world palm (a card's job).
+      // The rig's palm lengths over MediaPipe's world palm: logged beside the card's factor (not a scale a
+      // shopper can have: MediaPipe's landmarks do not sit on the rig's joints).
       let a = 0, b = 0;
       for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
-      const factor = a / b;
-      const tracker = new HandTracker();
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
-      let hs = [];
-      for (let k = 0; k < 12; k++) hs = tracker.update(raw, K, k * 33, { source: 'card', factor, expectedError: 0.015 });
+      const track = (scale) => {
+        const tracker = new HandTracker();
+        let hs = [];
+        for (let k = 0; k < 12; k++) hs = tracker.update(raw, K, k * 33, scale);
+        return hs;
+      };
+      // As the card flow does: track under the prior, then the factor that puts the knuckles on the card.
+      const prior = track({ source: 'prior', factor: 1, expectedError: 0.07 })[0];
+      assert(prior?.joints, `${pose.name}: a hand pose under the prior`);
+      const factor = cardPlaneFactor(hand, prior, truth, K);
+      const hs = track({ source: 'card', factor, expectedError: 0.015 });
       const h = hs[0];
       assert(h?.joints, `${pose.name}: a hand pose`);
       const p = placeRing(h.joints, 'Right', 'ring', 0.5);
       const tc = { x: truth[13].x + 0.5 * (truth[14].x - truth[13].x), y: truth[13].y + 0.5 * (truth[14].y - truth[13].y), z: truth[13].z + 0.5 * (truth[14].z - truth[13].z) };
       const tAxis = unit(sub(truth[14], truth[13]));
       const posErr = len(sub(p.centre, tc));
+      // MediaPipe's own landmarks against the rig's joints in the image (the ring follows the landmarks).
+      const proj = (q) => ({ x: (K.fx * q.x) / q.z + K.cx, y: (K.fy * q.y) / q.z + K.cy });
+      const lmOff = (i) => { const t = proj(truth[i]); return +Math.hypot(h.landmarks[i].x - t.x, h.landmarks[i].y - t.y).toFixed(1); };
       const imgErr = Math.hypot(K.fx * (p.centre.x / p.centre.z - tc.x / tc.z), K.fy * (p.centre.y / p.centre.z - tc.y / tc.z));
       const axisErr = (Math.acos(Math.min(1, dot({ x: p.pose.rotation[1], y: p.pose.rotation[4], z: p.pose.rotation[7] }, tAxis))) * 180) / Math.PI;
       // The top of the band against the rig's own back of the hand: the canonical frame's -Z (palm is +Z).
@@ -82,9 +96,25 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       for (let i = 0; i < data.length; i++) data[i] = Math.round(0.299 * img.data[i * 4] + 0.587 * img.data[i * 4 + 1] + 0.114 * img.data[i * 4 + 2]);
       const m = measureFinger({ intrinsics: K, segmentation: null, imageSize: { width: K.width, height: K.height } }, { ...h, image: { width: K.width, height: K.height, data } }, p, 'ring', 13, 14, 0.5);
       const trueUs = (trueBreadth - 11.63) / 0.8128;
+      // The mesh's breadth where the SDK's sections actually lie (MediaPipe's landmarks are not the rig's
+      // joints, so its 0.45-0.7 of MCP-PIP is elsewhere on the rig's phalanx): each kept section's midpoint
+      // placed on the rig's MCP-PIP line in the image, the mesh's breadth there, in px at that depth. This
+      // separates the edge finding (measured px against these) from where along the finger it measures.
+      let atSectionsPx = null;
+      if (m) {
+        const r0 = proj(truth[13]), r1 = proj(truth[14]);
+        const rl2 = (r1.x - r0.x) ** 2 + (r1.y - r0.y) ** 2;
+        const px = m.px.edges.map((e) => {
+          const q = { x: (e.left.x + e.right.x) / 2, y: (e.left.y + e.right.y) / 2 };
+          const t = ((q.x - r0.x) * (r1.x - r0.x) + (q.y - r0.y) * (r1.y - r0.y)) / rl2;
+          const c3 = { x: truth[13].x + t * (truth[14].x - truth[13].x), y: truth[13].y + t * (truth[14].y - truth[13].y), z: truth[13].z + t * (truth[14].z - truth[13].z) };
+          return (fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', c3, tAxis).breadth * K.fx) / c3.z;
+        }).sort((x, y) => x - y);
+        atSectionsPx = px[px.length >> 1];
+      }
       const advice = m ? ringAdvice(m, product.sizes[3], product.sizes, 'us', 1) : null;
-      rows.push({ pose: pose.name, factor: +factor.toFixed(3), posErrMm: +posErr.toFixed(2), imgErrPx: +imgErr.toFixed(1), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
-        trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
+      rows.push({ pose: pose.name, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
+        trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, truthAtSectionsPx: atSectionsPx === null ? null : +atSectionsPx.toFixed(1), edgeErrPct: atSectionsPx === null ? null : +((m.px.breadthPx / atSectionsPx - 1) * 100).toFixed(1), depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
     }
     console.log(JSON.stringify(rows, null, 1));
     r.dispose();
@@ -94,6 +124,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       assert(row.imgErrPx <= row.breadthPx, `${row.pose}: the band ${row.imgErrPx} px from the true ring position in the image (finger ${row.breadthPx} px across)`);
       assert(row.axisDeg <= 20, `${row.pose}: axis ${row.axisDeg} deg off`);
       assert(row.topDeg <= 30, `${row.pose}: the top ${row.topDeg} deg from the back of the hand`);
+      assert(row.edgeErrPct !== null && Math.abs(row.edgeErrPct) <= 6, `${row.pose}: the edges read ${row.measuredPx} px where the mesh is ${row.truthAtSectionsPx} px across (${row.edgeErrPct} %)`);
     }
   });
 });

@@ -1,14 +1,14 @@
 // The watch on the rendered rigged hand with a forearm (helpers/hand-render.js: the WebXR generic right
 // hand, its forearm an elliptic tube, bent at the wrist here so the arm is not the hand's axis), posed at
 // known poses and rendered through a known K. The real HandLandmarker and the real selfie segmentation run
-// on the pixels; the SDK's hand tracker gets the known scale (the rendered hand's size over MediaPipe's
-// world landmarks, as a card would give); then the watch's skeleton reading, placement and wrist width
+// on the pixels; the SDK's hand tracker gets the scale a card flat beside the fingers gives (helpers/hand-
+// render.js `cardPlaneFactor`: the card flow's own rule with the card's pose known exactly); then the watch's skeleton reading, placement and wrist width
 // against the truth, all from the renderer's geometry: the tube's axis and elliptic section, the rig's
 // wrist joint and back-of-hand normal. No ground truth comes from the watch's code.
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
-import { cameraFromK, createRenderer, createRoomScene, loadRiggedHand } from './helpers/hand-render.js';
+import { cameraFromK, cardPlaneFactor, createRenderer, createRoomScene, loadRiggedHand } from './helpers/hand-render.js';
 import { HandTracker } from '/src/tracking/hand/hand-tracks.ts';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { readSkeleton } from '/src/items/watch/index.ts';
@@ -80,16 +80,25 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
         for (let i = 0; i < f.length; i++) data[i] = Math.round(Math.max(0, Math.min(1, f[i])) * 255);
         mask = { width: m.width, height: m.height, data };
       });
-      // Truth joints (OpenCV mm) and the known scale.
+      // Truth joints (OpenCV mm) and the scale: as the card flow does, tracked under the prior, then the
+      // factor that puts the knuckles on the card's plane. The rig's palm lengths over MediaPipe's world
+      // palm are logged beside it (not a scale a shopper can have).
       const joints = hand.jointsCanonical();
       const truth = MP.map((n) => toCv(joints.get(n).clone().applyMatrix4(hand.object.matrixWorld)));
       const world = wl.map((p) => ({ x: p.x * 1000, y: p.y * 1000, z: p.z * 1000 }));
       let a = 0, b = 0;
       for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
-      const tracker = new HandTracker();
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
-      let hs = [];
-      for (let k = 0; k < 12; k++) hs = tracker.update(raw, K, k * 33, { source: 'card', factor: a / b, expectedError: 0.015 });
+      const track = (scale) => {
+        const tracker = new HandTracker();
+        let out = [];
+        for (let k = 0; k < 12; k++) out = tracker.update(raw, K, k * 33, scale);
+        return out;
+      };
+      const prior = track({ source: 'prior', factor: 1, expectedError: 0.07 })[0];
+      assert(prior?.joints, `${pose.name}: a hand pose under the prior`);
+      const factor = cardPlaneFactor(hand, prior, truth, K);
+      const hs = track({ source: 'card', factor, expectedError: 0.015 });
       const h = hs[0];
       assert(h?.joints, `${pose.name}: a hand pose`);
       // The truth: the tube's axis, from its top along the pivot's -y, in OpenCV mm.
@@ -116,7 +125,7 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
       const reading = mask ? readSkeleton(mask, hr, { intrinsics: K, imageSize: { width: K.width, height: K.height } }, OFFSET_MM) : null;
       const proj = (p) => ({ x: (K.fx * p.x) / p.z + K.cx, y: (K.fy * p.y) / p.z + K.cy });
       const w2 = proj(truth[0]);
-      const row = { pose: pose.name, found: true, mask: !!mask, skeleton: !!reading, label: h.handedness, lm0ErrPx: +Math.hypot(h.landmarks[0].x - w2.x, h.landmarks[0].y - w2.y).toFixed(1), wristJointErrMm: +len(sub(h.joints[0], truth[0])).toFixed(1) };
+      const row = { pose: pose.name, found: true, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), mask: !!mask, skeleton: !!reading, label: h.handedness, lm0ErrPx: +Math.hypot(h.landmarks[0].x - w2.x, h.landmarks[0].y - w2.y).toFixed(1), wristJointErrMm: +len(sub(h.joints[0], truth[0])).toFixed(1) };
       if (reading) {
         const pl = reading.placement;
         const normal = { x: pl.pose.rotation[2], y: pl.pose.rotation[5], z: pl.pose.rotation[8] };

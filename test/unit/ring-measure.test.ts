@@ -59,11 +59,13 @@ describe('measureBreadth', () => {
   const off = (f: Finger, d: number): Finger => ({ a: { x: f.a.x - dir.y * d, y: f.a.y + dir.x * d }, b: { x: f.b.x - dir.y * d, y: f.b.y + dir.x * d }, breadth: f.breadth * 1.05 });
   // Neighbours `gap` px from the ring finger's edges on both sides (their own breadth 5 % more).
   const near = (gap: number) => [ring, off(ring, ring.breadth * 1.025 + gap), off(ring, -(ring.breadth * 1.025 + gap))];
+  // Their centre lines, as the SDK passes the neighbouring fingers' MCP and PIP landmarks.
+  const lines = (gap: number) => near(gap).slice(1).map((f) => [f.a, f.b] as const);
 
   it('a grey finger, alone or with neighbours 8 px away: within 0.05 px of the drawn breadth (sub-pixel edges)', () => {
     for (const [fg, bg, seed, scene] of [[170, 60, 1, [ring]], [90, 200, 2, [ring]], [170, 60, 3, near(8)], [90, 200, 4, near(8)]] as const) {
       const img = drawFingers([...scene], { width: 160, height: 120, x0: 130, y0: 140, fg, bg, blur: 1.2, noise: 3, seed });
-      const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17 })!;
+      const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17, neighbours: scene.length > 1 ? lines(8) : [] })!;
       expect(m).not.toBeNull();
       expect(Math.abs(m.breadthPx - ring.breadth)).toBeLessThan(0.05);
       expect(m.sections).toBeGreaterThanOrEqual(15);
@@ -72,20 +74,50 @@ describe('measureBreadth', () => {
   });
   it('neighbours 4 px away (blur 1.2 px) pull both edges in: 0.3 px narrow (1 %), still the finger and not the neighbours', () => {
     const img = drawFingers(near(4), { width: 160, height: 120, x0: 130, y0: 140, fg: 170, bg: 60, blur: 1.2, noise: 3, seed: 5 });
-    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17 })!;
+    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17, neighbours: lines(4) })!;
     expect(m.breadthPx - ring.breadth).toBeLessThan(0);
     expect(m.breadthPx - ring.breadth).toBeGreaterThan(-0.4);
   });
   it('a soft-edged finger beside sharp-edged neighbours 4 px away: its own edges, not the far side of the gaps', () => {
     // The shaded side of a finger (blur 3 px) is a weaker edge than where a lit neighbour begins across the
-    // dark gap (blur 0.6 px); that neighbour's edge leads back to the finger's grey level and is not taken.
+    // dark gap (blur 0.6 px); that edge lies beyond halfway to the neighbour's centre line and is not taken.
     const opts = { width: 160, height: 120, x0: 130, y0: 140, fg: 170, bg: 60, noise: 2 };
     const soft = drawFingers([ring], { ...opts, blur: 3, seed: 6 });
     const sharp = drawFingers(near(4).slice(1), { ...opts, blur: 0.6, seed: 7 });
     const img = { ...soft, data: soft.data.map((v, i) => Math.max(v, sharp.data[i]!)) };
-    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17 })!;
+    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17, neighbours: lines(4) })!;
     expect(m).not.toBeNull();
     expect(Math.abs(m.breadthPx - ring.breadth)).toBeLessThan(1.5);
+    // Without the neighbours' lines the search reaches 1.7 expected half-breadths and takes the sharper
+    // neighbour's edge: the lines are what keeps it on the finger.
+    const blind = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17 })!;
+    expect(blind.breadthPx - ring.breadth).toBeGreaterThan(3);
+  });
+  it('touching fingers (no gap, a dark crease where they meet): each edge at the crease, within 1 px', () => {
+    // Drawn as the rendered hand shows them: the neighbours 0 px away, and a crease 2 px wide, 40 grey levels
+    // darker, along each contact line.
+    const img = drawFingers(near(0), { width: 160, height: 120, x0: 130, y0: 140, fg: 170, bg: 60, blur: 1.2, noise: 2, seed: 8 });
+    const crease = (p: Vec2) => Math.min(...near(0).slice(1).map((f) => Math.abs(segDist(p, f.a, f.b) - f.breadth / 2)));
+    for (let j = 0; j < img.height; j++) for (let i = 0; i < img.width; i++) {
+      const d = crease({ x: img.x0! + i, y: img.y0! + j });
+      img.data[j * img.width + i] = Math.max(0, img.data[j * img.width + i]! - Math.round(40 * Math.exp(-(d * d) / 2)));
+    }
+    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17, neighbours: lines(0) })!;
+    expect(m).not.toBeNull();
+    expect(Math.abs(m.breadthPx - ring.breadth)).toBeLessThan(1);
+  });
+  it('a lit, rounded finger on a background as bright as its middle: the silhouette, not the shading', () => {
+    // The rendered hand's case: the finger darkens by 35 grey levels towards its sides (its shading, over
+    // its outer third), and the background beside it is the finger's middle grey. A rule on grey levels alone
+    // (an edge must lead away from the finger's grey) took the shading: 25 % narrow.
+    const img = drawFingers([ring], { width: 160, height: 120, x0: 130, y0: 140, fg: 150, bg: 150, blur: 1, noise: 1, seed: 9 });
+    for (let j = 0; j < img.height; j++) for (let i = 0; i < img.width; i++) {
+      const d = segDist({ x: img.x0! + i, y: img.y0! + j }, ring.a, ring.b) / (ring.breadth / 2);
+      if (d < 1) img.data[j * img.width + i] = Math.round(150 - 35 * Math.max(0, (d - 0.33) / 0.67) ** 1.5);
+    }
+    const m = measureBreadth(img, ring.a, ring.b, { expectedHalfPx: 17 })!;
+    expect(m).not.toBeNull();
+    expect(Math.abs(m.breadthPx - ring.breadth)).toBeLessThan(1);
   });
   it('a coarse mask (4 frame px per cell, 0-255 confidence): within a third of a cell', () => {
     const img = drawFingers([ring], { width: 420, height: 320, scale: 4, fg: 255, bg: 0, blur: 2, noise: 0, seed: 3 });

@@ -33,6 +33,16 @@ export interface FingerMeasure {
   depth: number;
 }
 
+/** The proximal phalanges (MCP, PIP landmark) in order across the hand, thumb to little finger. */
+const PHALANX_ROW: readonly (readonly [number, number])[] = [[2, 3], [5, 6], [9, 10], [13, 14], [17, 18]];
+
+/** The fingers beside the one whose MCP is `iMcp`: their proximal phalanges' landmarks (the breadth search stops between them). */
+export function neighbourFingers(iMcp: number): (readonly [number, number])[] {
+  const i = PHALANX_ROW.findIndex(([a]) => a === iMcp);
+  if (i < 0) return [];
+  return [PHALANX_ROW[i - 1], PHALANX_ROW[i + 1]].filter((x): x is readonly [number, number] => !!x);
+}
+
 /** The image to read a finger from: the hand's own grey crop when the host supplies one, else the person mask. */
 export function measureImage(frame: FrameState, hand: HandState): { image: GrayImage; source: RingMeasureSource } | null {
   if (hand.image) return { image: hand.image, source: 'hand-image' };
@@ -61,12 +71,14 @@ export function measureFinger(
   const c2 = projectPoint(K, { x: placement.centre.x + 1, y: placement.centre.y, z: placement.centre.z });
   const pxPerMm = Math.hypot(c2.x - c.x, c2.y - c.y);
   const expectedHalfPx = (AVERAGE_FINGER_BREADTH_MM[finger] * hand.scale.factor * pxPerMm) / 2;
-  const px = measureBreadth(src.image, hand.landmarks[iMcp]!, hand.landmarks[iPip]!, {
+  const lm = hand.landmarks;
+  const px = measureBreadth(src.image, lm[iMcp]!, lm[iPip]!, {
     expectedHalfPx,
+    neighbours: neighbourFingers(iMcp).map(([a, b]) => [lm[a]!, lm[b]!] as const),
     // From just before the band to a little past it: where the ring sits, clear of the webs and knuckle.
     from: Math.max(0.05, position - 0.05),
     to: Math.min(0.9, position + 0.2),
-    minGradient: src.source === 'mask' ? 12 : 3,
+    minGradient: src.source === 'mask' ? 12 : 2,
   });
   if (!px) return null;
   const breadth = pxToMm(px.breadthPx, px.across, depth, K);

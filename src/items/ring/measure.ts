@@ -5,11 +5,15 @@
  *
  * Each section is sampled every 0.25 px across the finger (bilinear; three parallel lines 0.75 px apart
  * averaged, then smoothed with a 1 px Gaussian), differentiated, and on each side of the phalanx's centre
- * line the edge is the first gradient peak outwards (from 0.35 to 1.7 expected half-breadths) that leads
- * away from the finger's own grey level and reaches half the strongest such peak, so a neighbouring
- * finger's edge further out (which leads back towards the finger's level) is not taken; sub-pixel by a
- * parabola through the peak and its neighbours. Sections with a weak edge, or whose breadth is more
- * than 35 % off the median, are dropped. A mask is read the same way (its confidence falls from 255 to 0
+ * line the edge is the strongest gradient peak outwards, from 0.35 expected half-breadths to whichever
+ * comes first of 1.7 half-breadths and just past halfway to the neighbouring finger's centre line (its
+ * MCP-PIP line, where the caller gives one): a neighbour's edge lies beyond that halfway point when the
+ * fingers are apart, and fingers that touch meet at about it. Sub-pixel by a parabola through the peak and
+ * its neighbours; where fingers touch, the contact line: the darkest point of a narrow crease whose two
+ * flanks are both strong edges. Why the strongest and not the first: a lit finger darkens gently towards its sides (its
+ * own shading, a few grey levels per px), and the background beside it can be as bright as the finger's
+ * middle, so no rule on grey levels alone tells the silhouette's step from the shading; the step is the
+ * stronger. Sections with a weak edge, or whose breadth is more than 35 % off the median, are dropped. A mask is read the same way (its confidence falls from 255 to 0
  * across the edge), with its resolution limit: a 256 px mask of a 1280 px frame has 5-px cells.
  */
 import type { GrayImage, Intrinsics, Vec2 } from '../../plugin.js';
@@ -22,8 +26,13 @@ export interface BreadthOptions {
   to?: number;
   /** Number of sections (default 17). */
   sections?: number;
-  /** Minimum edge gradient, grey levels per source px (default 3; a mask: 12). */
+  /** Minimum edge gradient, grey levels per source px (default 2: a finger against a background of nearly its own grey; a mask: 12). */
   minGradient?: number;
+  /**
+   * The neighbouring fingers' centre lines (their MCP and PIP, source px): each side's search ends just
+   * past halfway to the nearest one it crosses on that side.
+   */
+  neighbours?: readonly (readonly [Vec2, Vec2])[];
 }
 
 export interface BreadthMeasure {
@@ -79,7 +88,7 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
   const n = { x: -u.y, y: u.x };
   const count = o.sections ?? 17;
   const from = o.from ?? 0.2, to = o.to ?? 0.5;
-  const minGrad = o.minGradient ?? 3;
+  const minGrad = o.minGradient ?? 2;
   const step = 0.25;
   const reach = 1.7 * o.expectedHalfPx;
   const m = Math.ceil(reach / step);
@@ -93,6 +102,23 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
   const raw = new Float64Array(N), prof = new Float64Array(N), grad = new Float64Array(N);
   const widths: number[] = [];
   const edges: { left: Vec2; right: Vec2 }[] = [];
+  // How far a side's search may reach from the section's centre c (in samples): just past halfway to the
+  // nearest neighbouring centre line the section's line crosses on that side (a twentieth of a half-breadth past:
+  // fingers that touch meet within about that of halfway, and a neighbour 4 px away begins beyond it).
+  const sideLimit = (c: Vec2, dir: 1 | -1): number => {
+    let d = reach;
+    for (const [p, q] of o.neighbours ?? []) {
+      const e = { x: q.x - p.x, y: q.y - p.y };
+      const den = n.x * e.y - n.y * e.x;
+      if (Math.abs(den) < 1e-9) continue;
+      // c + n t = p + e s: t is the signed distance to the neighbour's line along the section, s where it
+      // meets that line (0 at its MCP, 1 at its PIP; only near the phalanx itself does the neighbour lie there).
+      const t = ((p.x - c.x) * e.y - (p.y - c.y) * e.x) / den;
+      const sAt = ((p.x - c.x) * n.y - (p.y - c.y) * n.x) / den;
+      if (t * dir > 0 && sAt >= -0.5 && sAt <= 1.5) d = Math.min(d, Math.abs(t) / 2 + 0.05 * o.expectedHalfPx);
+    }
+    return Math.max(d, 0.5 * o.expectedHalfPx) / step;
+  };
   for (let s = 0; s < count; s++) {
     const t = count === 1 ? (from + to) / 2 : from + ((to - from) * s) / (count - 1);
     const c = { x: mcp.x + u.x * len * t, y: mcp.y + u.y * len * t };
@@ -120,37 +146,44 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
     }
     for (let k = 1; k < N - 1; k++) grad[k] = (prof[k + 1]! - prof[k - 1]!) / (2 * step);
     const inner = Math.round((0.35 * o.expectedHalfPx) / step);
-    // The finger's own grey level: the profile's mean within a fifth of a half-breadth of the centre line.
-    const core = Math.max(1, Math.round((0.2 * o.expectedHalfPx) / step));
-    let c0 = 0;
-    for (let k = m - core; k <= m + core; k++) c0 += prof[k]!;
-    c0 /= 2 * core + 1;
-    const delta = Math.max(2, Math.round(1.5 / step));
-    // On each side: of the gradient peaks outwards from the centre line that lead away from the finger's
-    // grey level (the level beyond differs more from it than the level before: a dark gap's far side,
-    // where a neighbouring finger begins, leads back towards it and is not the finger's edge), the first
-    // that reaches half the strongest such peak; sub-pixel by a parabola.
-    const edge = (dir: 1 | -1): number | null => {
+    const parabola = (v: ArrayLike<number>, k: number, sign: 1 | -1): number => {
+      const a = sign * v[k - 1]!, b = sign * v[k]!, cc = sign * v[k + 1]!;
+      const den = a - 2 * b + cc;
+      return den < 0 ? Math.max(-0.5, Math.min(0.5, (0.5 * (a - cc)) / den)) : 0;
+    };
+    const edge = (dir: 1 | -1, limit: number): number | null => {
+      // Fingers that touch meet at a dark crease: a darkening and a brightening, both strong, close together.
+      // The strongest of the two is either flank; the contact line is the crease's darkest point. The far
+      // flank may lie a little past the limit (the contact line is at about the limit).
+      const creaseWidth = Math.max(3, 0.15 * o.expectedHalfPx) / step; // a 4 px gap (background between) is wider
       const peaks: number[] = [];
-      let best = 0;
-      for (let k = m + dir * inner; k > 1 && k < N - 2; k += dir) {
+      let bestK = -1, best = 0;
+      for (let k = m + dir * inner; k > 1 && k < N - 2 && Math.abs(k - m) <= limit + creaseWidth; k += dir) {
         const g = Math.abs(grad[k]!);
         if (g < Math.abs(grad[k - 1]!) || g < Math.abs(grad[k + 1]!)) continue;
-        const before = prof[Math.max(0, Math.min(N - 1, k - dir * delta))]!;
-        const beyond = prof[Math.max(0, Math.min(N - 1, k + dir * delta))]!;
-        if (!(Math.abs(beyond - c0) > Math.abs(before - c0))) continue;
         peaks.push(k);
-        best = Math.max(best, g);
+        if (g > best && Math.abs(k - m) <= limit) { best = g; bestK = k; }
       }
-      if (best < minGrad) return null;
-      const bestK = peaks.find((k) => Math.abs(grad[k]!) >= 0.5 * best);
-      if (bestK === undefined) return null;
-      const a = Math.abs(grad[bestK - 1]!), b = Math.abs(grad[bestK]!), cc = Math.abs(grad[bestK + 1]!);
-      const den = a - 2 * b + cc;
-      const off = den < 0 ? (0.5 * (a - cc)) / den : 0;
-      return (bestK + Math.max(-0.5, Math.min(0.5, off)) - m) * step;
+      if (best < minGrad || bestK < 0) return null;
+      // The other flank: the strongest peak of the opposite sense within a crease's width (outwards of a
+      // darkening, inwards of a brightening).
+      const darkens = dir * grad[bestK]! < 0;
+      let other = -1;
+      for (const k of peaks) {
+        const outwards = dir * (k - bestK);
+        if (k === bestK || (darkens ? outwards <= 0 : outwards >= 0) || Math.abs(k - bestK) > creaseWidth) continue;
+        if ((dir * grad[k]! > 0) !== darkens || Math.abs(grad[k]!) < 0.5 * best) continue;
+        if (other < 0 || Math.abs(grad[k]!) > Math.abs(grad[other]!)) other = k;
+      }
+      if (other >= 0) {
+        const [k1, k2] = darkens ? [bestK, other] : [other, bestK];
+        let km = k1;
+        for (let k = k1; k !== k2; k += dir) if (prof[k]! < prof[km]!) km = k;
+        if (km !== k1) return (km + parabola(prof, km, -1) - m) * step;
+      }
+      return (bestK + parabola(grad.map(Math.abs), bestK, 1) - m) * step;
     };
-    const r = edge(1), l = edge(-1);
+    const r = edge(1, sideLimit(c, 1)), l = edge(-1, sideLimit(c, -1));
     if (r === null || l === null) continue;
     widths.push(r - l);
     edges.push({ left: { x: c.x + n.x * l, y: c.y + n.y * l }, right: { x: c.x + n.x * r, y: c.y + n.y * r } });

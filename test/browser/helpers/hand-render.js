@@ -4,6 +4,7 @@
 // plane. Everything renders through SwiftShader WebGL in headless Chromium and is read back as ImageData.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { handScaleFromCard } from '/src/calibration/hand-card-scale.ts';
 
 export const HAND_GLB = '/assets/media/hand3d/generic-hand_right.glb';
 
@@ -446,4 +447,23 @@ export function fingerBreadthAt(hand, bone, centre, axis, slabMm = 3) {
     lo = Math.min(lo, s); hi = Math.max(hi, s); n++;
   }
   return { breadth: hi - lo, vertices: n };
+}
+
+/**
+ * The hand's scale factor that an ID-1 card held flat beside the fingers gives (the card flow's
+ * `handScaleFromCard`), with the card's pose known exactly: a plane through the rig's four MCP joints,
+ * parallel to the rendered palm. The card flow's rule: the factor that puts the tracked knuckles (as placed
+ * by a first tracking under `factorInForce`) on the card's plane along their rays. This is the scale a
+ * shopper's card gives; the rig's palm lengths over MediaPipe's world palm are not (MediaPipe's landmarks do
+ * not sit on the rig's joints, so that ratio sets the depth off by up to 10 %). `trackedHand`: a HandState
+ * tracked with `factorInForce`; `truthCv`: the rig's 21 joints in MediaPipe's order (OpenCV mm).
+ */
+export function cardPlaneFactor(hand, trackedHand, truthCv, K, factorInForce = 1) {
+  const w = hand.object.matrixWorld;
+  const o = toCv(new THREE.Vector3(0, 0, 0).applyMatrix4(w)), z = toCv(new THREE.Vector3(0, 0, 1).applyMatrix4(w));
+  const nl = Math.hypot(z.x - o.x, z.y - o.y, z.z - o.z);
+  const normal = { x: (z.x - o.x) / nl, y: (z.y - o.y) / nl, z: (z.z - o.z) / nl };
+  const kn = [5, 9, 13, 17].map((i) => truthCv[i]);
+  const center = { x: kn.reduce((s, p) => s + p.x, 0) / 4, y: kn.reduce((s, p) => s + p.y, 0) / 4, z: kn.reduce((s, p) => s + p.z, 0) / 4 };
+  return handScaleFromCard({ center, normal, sigma: { mmPerPixelRel: 0.005 } }, { joints: trackedHand.joints, landmarks: trackedHand.landmarks, factorInForce }, K).factor;
 }
