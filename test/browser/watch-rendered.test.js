@@ -158,7 +158,7 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
     const measured = rows.filter((x) => x.skeleton);
     // The issue's bounds against the rig's truth (8 mm, 15 degrees, 10 %): reported, met or not. The
     // position and the face follow the tracked hand's wrist joint and palm plane, which on this rendered
-    // hand lie 18-80 mm and 20-30 degrees off the rig's (wristJointErrMm): the watch method cannot undo
+    // hand lie 15-41 mm and 20-30 degrees off the rig's (wristJointErrMm): the watch method cannot undo
     // that (docs/items/watch.md, "Measured").
     for (const x of measured) {
       const met = (ok) => (ok ? 'met' : 'NOT MET');
