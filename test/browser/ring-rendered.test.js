@@ -1,6 +1,6 @@
 // The ring on the rendered rigged hand (helpers/hand-render.js: the WebXR generic right hand with a forearm,
 // posed at a known pose, rendered through a known K): the real HandLandmarker on the pixels, the SDK's hand
-// tracker with the scale a card flat beside the fingers gives (helpers/hand-render.js `cardPlaneFactor`: the
+// tracker with the scale a card flat beside the fingers gives (helpers/hand-render.js `trackUnderCard`: the
 // card flow's own rule with the card's pose known exactly), then the ring's placement and breadth against the truth: the rig's joints (MCP and PIP of the ring
 // finger, the band at 0.5 between them) and the skinned mesh's own cross-section there (vertices skinned
 // mainly to the ring finger's proximal phalanx, within 3 mm of the band's plane, their extent across the
@@ -8,8 +8,7 @@
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
-import { cameraFromK, cardPlaneFactor, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv } from './helpers/hand-render.js';
-import { HandTracker } from '/src/tracking/hand/hand-tracks.ts';
+import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv, trackUnderCard } from './helpers/hand-render.js';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { placeRing } from '/src/items/ring/placement.ts';
 import { measureFinger, ringAdvice } from '/src/items/ring/fit.ts';
@@ -65,18 +64,8 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       let a = 0, b = 0;
       for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
-      const track = (scale) => {
-        const tracker = new HandTracker();
-        let hs = [];
-        for (let k = 0; k < 12; k++) hs = tracker.update(raw, K, k * 33, scale);
-        return hs;
-      };
-      // As the card flow does: track under the prior, then the factor that puts the knuckles on the card.
-      const prior = track({ source: 'prior', factor: 1, expectedError: 0.07 })[0];
-      assert(prior?.joints, `${pose.name}: a hand pose under the prior`);
-      const factor = cardPlaneFactor(hand, prior, truth, K);
-      const hs = track({ source: 'card', factor, expectedError: 0.015 });
-      const h = hs[0];
+      // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
+      const { hand: h, factor } = trackUnderCard(hand, raw, truth, K);
       assert(h?.joints, `${pose.name}: a hand pose`);
       const p = placeRing(h.joints, 'Right', 'ring', 0.5);
       const tc = { x: truth[13].x + 0.5 * (truth[14].x - truth[13].x), y: truth[13].y + 0.5 * (truth[14].y - truth[13].y), z: truth[13].z + 0.5 * (truth[14].z - truth[13].z) };

@@ -1,15 +1,14 @@
 // The watch on the rendered rigged hand with a forearm (helpers/hand-render.js: the WebXR generic right
 // hand, its forearm an elliptic tube, bent at the wrist here so the arm is not the hand's axis), posed at
 // known poses and rendered through a known K. The real HandLandmarker and the real selfie segmentation run
-// on the pixels; the SDK's hand tracker gets the scale a card flat beside the fingers gives (helpers/hand-
-// render.js `cardPlaneFactor`: the card flow's own rule with the card's pose known exactly); then the watch's skeleton reading, placement and wrist width
-// against the truth, all from the renderer's geometry: the tube's axis and elliptic section, the rig's
+// on the pixels; the SDK's hand tracker gets the scale a card flat beside the fingers gives
+// (helpers/hand-render.js `trackUnderCard`: the card flow's own rule with the card's pose known exactly);
+// then the watch's skeleton reading, placement and wrist width against the truth, all from the renderer's geometry: the tube's axis and elliptic section, the rig's
 // wrist joint and back-of-hand normal. No ground truth comes from the watch's code.
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
-import { cameraFromK, cardPlaneFactor, createRenderer, createRoomScene, loadRiggedHand } from './helpers/hand-render.js';
-import { HandTracker } from '/src/tracking/hand/hand-tracks.ts';
+import { cameraFromK, createRenderer, createRoomScene, loadRiggedHand, trackUnderCard } from './helpers/hand-render.js';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { readSkeleton } from '/src/items/watch/index.ts';
 
@@ -89,17 +88,8 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
       let a = 0, b = 0;
       for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
-      const track = (scale) => {
-        const tracker = new HandTracker();
-        let out = [];
-        for (let k = 0; k < 12; k++) out = tracker.update(raw, K, k * 33, scale);
-        return out;
-      };
-      const prior = track({ source: 'prior', factor: 1, expectedError: 0.07 })[0];
-      assert(prior?.joints, `${pose.name}: a hand pose under the prior`);
-      const factor = cardPlaneFactor(hand, prior, truth, K);
-      const hs = track({ source: 'card', factor, expectedError: 0.015 });
-      const h = hs[0];
+      // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
+      const { hand: h, factor } = trackUnderCard(hand, raw, truth, K);
       assert(h?.joints, `${pose.name}: a hand pose`);
       // The truth: the tube's axis, from its top along the pivot's -y, in OpenCV mm.
       pivot.updateMatrixWorld(true);

@@ -5,6 +5,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { handScaleFromCard } from '/src/calibration/hand-card-scale.ts';
+import { HandTracker } from '/src/tracking/hand/hand-tracks.ts';
 
 export const HAND_GLB = '/assets/media/hand3d/generic-hand_right.glb';
 
@@ -466,4 +467,23 @@ export function cardPlaneFactor(hand, trackedHand, truthCv, K, factorInForce = 1
   const kn = [5, 9, 13, 17].map((i) => truthCv[i]);
   const center = { x: kn.reduce((s, p) => s + p.x, 0) / 4, y: kn.reduce((s, p) => s + p.y, 0) / 4, z: kn.reduce((s, p) => s + p.z, 0) / 4 };
   return handScaleFromCard({ center, normal, sigma: { mmPerPixelRel: 0.005 } }, { joints: trackedHand.joints, landmarks: trackedHand.landmarks, factorInForce }, K).factor;
+}
+
+/**
+ * The SDK's hand tracker on one detection, as the card flow runs it: tracked under the average-hand prior,
+ * then the card's factor (`cardPlaneFactor`), then tracked again under it (12 frames each, so the
+ * smoothing has settled). `raw`: the tracker's RawHand list for the detection. Returns { hand, prior,
+ * factor }; `hand` is null when no pose was found.
+ */
+export function trackUnderCard(hand, raw, truthCv, K) {
+  const track = (scale) => {
+    const tracker = new HandTracker();
+    let out = [];
+    for (let k = 0; k < 12; k++) out = tracker.update(raw, K, k * 33, scale);
+    return out[0] ?? null;
+  };
+  const prior = track({ source: 'prior', factor: 1, expectedError: 0.07 });
+  if (!prior?.joints) return { hand: null, prior, factor: NaN };
+  const factor = cardPlaneFactor(hand, prior, truthCv, K);
+  return { hand: track({ source: 'card', factor, expectedError: 0.015 }), prior, factor };
 }
