@@ -4,7 +4,8 @@
 // on the pixels; the SDK's hand tracker gets the scale a card flat beside the fingers gives
 // (helpers/hand-render.js `trackUnderCard`: the card flow's own rule with the card's pose known exactly);
 // then the watch's skeleton reading, placement and wrist width against the truth, all from the renderer's
-// geometry: the tube's axis and elliptic section, the rig's wrist joint and back-of-hand normal. No ground truth comes from the watch's code.
+// geometry: the tube's axis and elliptic section, the rig's wrist joint and back-of-hand normal. No ground
+// truth comes from the watch's code.
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
