@@ -146,8 +146,9 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
     }
     for (let k = 1; k < N - 1; k++) grad[k] = (prof[k + 1]! - prof[k - 1]!) / (2 * step);
     const inner = Math.round((0.35 * o.expectedHalfPx) / step);
-    const parabola = (v: ArrayLike<number>, k: number, sign: 1 | -1): number => {
-      const a = sign * v[k - 1]!, b = sign * v[k]!, cc = sign * v[k + 1]!;
+    /** Sub-pixel offset of the maximum of v at k, by a parabola through k - 1, k and k + 1 (within half a sample). */
+    const parabola = (v: (k: number) => number, k: number): number => {
+      const a = v(k - 1), b = v(k), cc = v(k + 1);
       const den = a - 2 * b + cc;
       return den < 0 ? Math.max(-0.5, Math.min(0.5, (0.5 * (a - cc)) / den)) : 0;
     };
@@ -179,9 +180,9 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
         const [k1, k2] = darkens ? [bestK, other] : [other, bestK];
         let km = k1;
         for (let k = k1; k !== k2; k += dir) if (prof[k]! < prof[km]!) km = k;
-        if (km !== k1) return (km + parabola(prof, km, -1) - m) * step;
+        if (km !== k1) return (km + parabola((k) => -prof[k]!, km) - m) * step;
       }
-      return (bestK + parabola(grad.map(Math.abs), bestK, 1) - m) * step;
+      return (bestK + parabola((k) => Math.abs(grad[k]!), bestK) - m) * step;
     };
     const r = edge(1, sideLimit(c, 1)), l = edge(-1, sideLimit(c, -1));
     if (r === null || l === null) continue;
