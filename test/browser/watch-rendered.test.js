@@ -138,6 +138,8 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
           facing: pl.facing, rollCos: +pl.rollCos.toFixed(2), depthErrMm: +(pl.centre.z - centre.z).toFixed(1),
           tangentDeg: +(() => { const a = proj(centre), b = proj(add(centre, mul(d, 10))); const t = { x: b.x - a.x, y: b.y - a.y }; return (Math.acos(Math.max(-1, Math.min(1, (t.x * reading.tangent.x + t.y * reading.tangent.y) / Math.hypot(t.x, t.y)))) * 180) / Math.PI; })().toFixed(1),
           alongMm: +pl.distance.toFixed(1),
+          // Where along the tube (mm from its top, where it meets the hand's cut) the watch landed, against the truth's place.
+          tubeAxialMm: +dot(sub(pl.centre, p0), d).toFixed(1), trueTubeAxialMm: +tAxial.toFixed(1),
         });
       }
       rows.push(row);
