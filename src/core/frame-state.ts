@@ -90,6 +90,12 @@ export interface HandScaleInfo {
   factor: number;
   /** Expected relative error of the hand's metric lengths (one sigma). */
   expectedError: number;
+  /**
+   * On a tracked hand (`HandState.scale`): the factor MediaPipe's world landmarks took to bring their palm
+   * to the average hand's before `factor` applied (their size changes with the view; docs/hands.md, "The
+   * world hand's size"); `expectedError` there includes the 4 % that the view's shape still leaves.
+   */
+  worldSizeCorrection?: number;
 }
 
 export interface HandState {
@@ -103,8 +109,9 @@ export interface HandState {
   /** 21 world landmarks in millimetres (MediaPipe's hand-centred metric frame, average hand). */
   worldLandmarks: readonly Vec3[];
   /**
-   * Smoothed metric pose of the hand model (the world landmarks times `scale.factor`, mm) in the camera
-   * frame (OpenCV: y down, z forward), or null when it could not be solved.
+   * Smoothed metric pose of the hand model (the world landmarks times `scale.factor`, and times
+   * `scale.worldSizeCorrection` where set, mm) in the camera frame (OpenCV: y down, z forward), or null
+   * when it could not be solved.
    */
   pose: Pose | null;
   /**

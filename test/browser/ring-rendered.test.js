@@ -65,7 +65,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
       // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
-      const { hand: h, factor } = trackUnderCard(hand, raw, truth, K);
+      const { hand: h, factor, prior } = trackUnderCard(hand, raw, truth, K);
       assert(h?.joints, `${pose.name}: a hand pose`);
       const p = placeRing(h.joints, 'Right', 'ring', 0.5);
       const tc = { x: truth[13].x + 0.5 * (truth[14].x - truth[13].x), y: truth[13].y + 0.5 * (truth[14].y - truth[13].y), z: truth[13].z + 0.5 * (truth[14].z - truth[13].z) };
@@ -102,7 +102,9 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
         atSectionsPx = px[px.length >> 1];
       }
       const advice = m ? ringAdvice(m, product.sizes[3], product.sizes, 'us', 1) : null;
-      rows.push({ pose: pose.name, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
+      rows.push({ pose: pose.name, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), rigPalmMm: +a.toFixed(1), worldPalmMm: +b.toFixed(1), worldSizeCorrection: h.scale.worldSizeCorrection ?? 1,
+        // Under the average-hand prior alone (no card): the band's depth error.
+        priorDepthErrMm: +(placeRing(prior.joints, 'Right', 'ring', 0.5).centre.z - tc.z).toFixed(1), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
         trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, truthAtSectionsPx: atSectionsPx === null ? null : +atSectionsPx.toFixed(1), edgeErrPct: atSectionsPx === null ? null : +((m.px.breadthPx / atSectionsPx - 1) * 100).toFixed(1), depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
     }
     console.log(JSON.stringify(rows, null, 1));

@@ -90,7 +90,7 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
       for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
       // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
-      const { hand: h, factor } = trackUnderCard(hand, raw, truth, K);
+      const { hand: h, factor, prior } = trackUnderCard(hand, raw, truth, K);
       assert(h?.joints, `${pose.name}: a hand pose`);
       // The truth: the tube's axis, from its top along the pivot's -y, in OpenCV mm.
       pivot.updateMatrixWorld(true);
@@ -116,7 +116,7 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
       const reading = mask ? readSkeleton(mask, hr, { intrinsics: K, imageSize: { width: K.width, height: K.height } }, OFFSET_MM) : null;
       const proj = (p) => ({ x: (K.fx * p.x) / p.z + K.cx, y: (K.fy * p.y) / p.z + K.cy });
       const w2 = proj(truth[0]);
-      const row = { pose: pose.name, found: true, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), mask: !!mask, skeleton: !!reading, label: h.handedness, lm0ErrPx: +Math.hypot(h.landmarks[0].x - w2.x, h.landmarks[0].y - w2.y).toFixed(1), wristJointErrMm: +len(sub(h.joints[0], truth[0])).toFixed(1) };
+      const row = { pose: pose.name, found: true, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), rigPalmMm: +a.toFixed(1), worldPalmMm: +b.toFixed(1), worldSizeCorrection: h.scale.worldSizeCorrection ?? 1, priorWristDepthErrMm: +(prior.joints[0].z - truth[0].z).toFixed(1), mask: !!mask, skeleton: !!reading, label: h.handedness, lm0ErrPx: +Math.hypot(h.landmarks[0].x - w2.x, h.landmarks[0].y - w2.y).toFixed(1), wristJointErrMm: +len(sub(h.joints[0], truth[0])).toFixed(1) };
       if (reading) {
         const pl = reading.placement;
         const normal = { x: pl.pose.rotation[2], y: pl.pose.rotation[5], z: pl.pose.rotation[8] };

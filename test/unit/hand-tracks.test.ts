@@ -4,15 +4,26 @@
  */
 import { HAND_SCALE_PRIOR, HandTracker, assign, type RawHand } from '../../src/tracking/hand/hand-tracks.js';
 import { solveHandPose } from '../../src/tracking/hand/hand-pose.js';
+import { WORLD_PALM_MM, WORLD_VIEW_ERROR, worldPalmMm } from '../../src/tracking/hand/world-size.js';
 import type { Vec3 } from '../../src/math/types.js';
 import { K_720, OPEN_HAND_MM, axisAngleMatrix, imageOf, placeHand, project, rng } from '../synthetic/hand-synthetic.js';
 
-const LEFT_SHAPE: Vec3[] = OPEN_HAND_MM.map((p) => ({ x: -p.x, y: p.y, z: p.z }));
+// The average hand: the synthetic open hand brought to the average palm the tracker brings MediaPipe's
+// world hand to (world-size.ts), so that a hand of factor 1 is an average hand.
+const AVERAGE_SHAPE: Vec3[] = (() => {
+  const s = WORLD_PALM_MM / worldPalmMm(OPEN_HAND_MM);
+  return OPEN_HAND_MM.map((p) => ({ x: p.x * s, y: p.y * s, z: p.z * s }));
+})();
+const LEFT_SHAPE: Vec3[] = AVERAGE_SHAPE.map((p) => ({ x: -p.x, y: p.y, z: p.z }));
 
-function hand(handedness: 'Left' | 'Right', t: Vec3, noise = 0, gauss?: () => number, factor = 1): RawHand {
-  const shape = handedness === 'Right' ? OPEN_HAND_MM : LEFT_SHAPE;
+/**
+ * A hand `factor` times the average at `t`; its world landmarks (what MediaPipe would give) are the average
+ * shape times `worldSize` (MediaPipe's world hand changes size with the view).
+ */
+function hand(handedness: 'Left' | 'Right', t: Vec3, noise = 0, gauss?: () => number, factor = 1, worldSize = 1): RawHand {
+  const shape = handedness === 'Right' ? AVERAGE_SHAPE : LEFT_SHAPE;
   const joints = placeHand(shape, axisAngleMatrix(0.1, 0.15, 0), t, factor);
-  return { landmarks: imageOf(K_720, joints, noise, gauss), worldLandmarks: shape, handedness, score: 0.95 };
+  return { landmarks: imageOf(K_720, joints, noise, gauss), worldLandmarks: shape.map((p) => ({ x: p.x * worldSize, y: p.y * worldSize, z: p.z * worldSize })), handedness, score: 0.95 };
 }
 
 const std = (v: number[]) => {
@@ -163,11 +174,29 @@ describe('HandTracker smoothing', () => {
 });
 
 describe('HandTracker scale', () => {
-  it('the prior by default: factor 1, 7 % (ANSUR II hand length)', () => {
+  it('the prior by default: factor 1, 7 % (ANSUR II hand length), with the view\'s 4 %', () => {
     const st = new HandTracker().update([hand('Right', { x: 0, y: 0, z: 500 })], K_720, 0)[0]!;
-    expect(st.scale).toEqual({ source: 'prior', factor: 1, expectedError: 0.07 });
+    expect(st.scale.source).toBe('prior');
+    expect(st.scale.factor).toBe(1);
+    expect(st.scale.expectedError).toBeCloseTo(Math.hypot(0.07, WORLD_VIEW_ERROR), 12);
+    expect(st.scale.worldSizeCorrection).toBeCloseTo(1, 12);
     expect(HAND_SCALE_PRIOR.expectedError).toBe(0.07);
     expect(st.pose!.translation.z).toBeCloseTo(500, 0);
+  });
+  it('a world hand MediaPipe gives 25 % small (the back of a hand) or 10 % large is brought to the average palm: the true depth', () => {
+    for (const worldSize of [0.75, 1.1]) {
+      const tracker = new HandTracker();
+      let st;
+      for (let f = 0; f < 3; f++) st = tracker.update([hand('Right', { x: 0, y: 0, z: 500 }, 0, undefined, 1, worldSize)], K_720, f * 33)[0]!;
+      expect(st!.scale.worldSizeCorrection).toBeCloseTo(1 / worldSize, 9);
+      expect(st!.pose!.translation.z).toBeCloseTo(500, 0);
+    }
+  });
+  it('the world palm is the median of the track\'s recent frames: one frame\'s odd size does not change the correction', () => {
+    const tracker = new HandTracker();
+    let st;
+    for (let f = 0; f < 10; f++) st = tracker.update([hand('Right', { x: 0, y: 0, z: 500 }, 0, undefined, 1, f === 9 ? 0.6 : 1)], K_720, f * 33)[0]!;
+    expect(st!.scale.worldSizeCorrection).toBeCloseTo(1, 9);
   });
   it('a measured scale puts a large hand at its true depth, and a change takes effect at once', () => {
     const tracker = new HandTracker();
@@ -177,11 +206,12 @@ describe('HandTracker scale', () => {
     expect(prior.pose!.translation.z / 600).toBeCloseTo(1 / 1.12, 2);
     const measured = { source: 'card' as const, factor: 1.12, expectedError: 0.015 };
     const st = tracker.update([big(1)], K_720, 33, measured)[0]!;
-    expect(st.scale).toEqual(measured);
+    expect(st.scale).toEqual({ ...measured, expectedError: Math.hypot(0.015, WORLD_VIEW_ERROR), worldSizeCorrection: st.scale.worldSizeCorrection });
+    expect(st.scale.worldSizeCorrection).toBeCloseTo(1, 12);
     expect(st.pose!.translation.z).toBeCloseTo(600, 0);
     expect(st.id).toBe(prior.id);
     const joint = st.joints![0]!;
-    const truth = placeHand(OPEN_HAND_MM, axisAngleMatrix(0.1, 0.15, 0), { x: 0, y: 0, z: 600 }, 1.12)[0]!;
+    const truth = placeHand(AVERAGE_SHAPE, axisAngleMatrix(0.1, 0.15, 0), { x: 0, y: 0, z: 600 }, 1.12)[0]!;
     expect(Math.hypot(joint.x - truth.x, joint.y - truth.y, joint.z - truth.z)).toBeLessThan(1);
   });
 });

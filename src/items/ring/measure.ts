@@ -156,7 +156,9 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
       // Fingers that touch meet at a dark crease: a darkening and a brightening, both strong, close together.
       // The strongest of the two is either flank; the contact line is the crease's darkest point. The far
       // flank may lie a little past the limit (the contact line is at about the limit).
-      const creaseWidth = Math.max(3, 0.15 * o.expectedHalfPx) / step; // a 4 px gap (background between) is wider
+      // A crease's flanks lie about two blur widths apart (the 1 px smoothing and the image's own blur: up to
+      // 3.5 px); a gap of 4 px with background between is wider.
+      const creaseWidth = Math.max(3.6, 0.15 * o.expectedHalfPx) / step;
       const peaks: number[] = [];
       let bestK = -1, best = 0;
       for (let k = m + dir * inner; k > 1 && k < N - 2 && Math.abs(k - m) <= limit + creaseWidth; k += dir) {

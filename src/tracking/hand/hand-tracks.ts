@@ -22,6 +22,8 @@ import { mat3FromQuaternion, quaternionFromMat3 } from '../../math/rotation.js';
 import type { GrayImage, Intrinsics, Pose, Vec2, Vec3 } from '../../math/types.js';
 import { handJoints, jointsOnRays, palmSizePx, solveHandPose, type HandPoseOptions } from './hand-pose.js';
 import { HAND_PALM } from './landmarks.js';
+import { median } from '../../math/median.js';
+import { WORLD_VIEW_ERROR, worldPalmMm, worldSizeCorrection } from './world-size.js';
 
 /**
  * The scale prior: MediaPipe's world landmarks are an average hand (factor 1). Adult hand length (ANSUR
@@ -79,9 +81,14 @@ interface Track {
   depthFilter: OneEuroFilter;
   rotationFilter: OneEuroFilter;
   lastQuaternion: [number, number, number, number] | null;
-  /** The last unsmoothed pose at unit scale (translation divided by the scale factor). */
+  /** The last unsmoothed pose at unit scale (translation divided by the factor the world landmarks took). */
   rawUnit: Pose | null;
+  /** The world palm's size (worldPalmMm) of the last frames, for the world-size correction. */
+  worldPalms: number[];
 }
+
+/** Frames whose world palm sizes the correction takes the median of (half a second at 30 fps). */
+const WORLD_PALM_FRAMES = 15;
 
 /** How many frames of the other label it takes to flip a track's handedness from a settled one. */
 const HANDEDNESS_VOTES = 6;
@@ -232,11 +239,20 @@ export class HandTracker {
       rotationFilter: new OneEuroFilter(this.smoothing.rotation),
       lastQuaternion: null,
       rawUnit: null,
+      worldPalms: [],
     };
   }
 
   private state(track: Track, h: RawHand, k: Intrinsics, time: number, scale: Readonly<HandScaleInfo>): HandState {
-    const factor = scale.factor;
+    // The world landmarks are brought to the average hand's palm (MediaPipe's world hand changes size with
+    // the view: world-size.ts), by the median of the track's recent frames, then take the hand's factor.
+    const palm = worldPalmMm(h.worldLandmarks);
+    if (Number.isFinite(palm)) {
+      track.worldPalms.push(palm);
+      if (track.worldPalms.length > WORLD_PALM_FRAMES) track.worldPalms.shift();
+    }
+    const correction = track.worldPalms.length ? worldSizeCorrection(median(track.worldPalms)) : 1;
+    const factor = scale.factor * correction;
     const previous = track.rawUnit
       ? { rotation: track.rawUnit.rotation, translation: { x: track.rawUnit.translation.x * factor, y: track.rawUnit.translation.y * factor, z: track.rawUnit.translation.z * factor } }
       : null;
@@ -270,7 +286,12 @@ export class HandTracker {
       worldLandmarks: h.worldLandmarks,
       pose,
       joints,
-      scale: { source: scale.source, factor, expectedError: scale.expectedError },
+      scale: {
+        source: scale.source,
+        factor: scale.factor,
+        expectedError: Math.hypot(scale.expectedError, WORLD_VIEW_ERROR),
+        worldSizeCorrection: correction,
+      },
     };
     if (h.image) state.image = h.image;
     return state;
