@@ -74,7 +74,9 @@ describe('watch: the demo shop', function () {
     const drawn = drawnPixels(viewer);
     console.log(`watch demo (${samples[0].split('/').pop()}): ${drawn} px drawn; wrist ${face}; strap ${doc.getElementById('fit-frame').textContent}; suggested ${suggested}; case ${doc.getElementById('fit-pd').textContent}; scale ${doc.getElementById('fit-scale').textContent}; "${hint}"`);
     await shot(viewer, 'photo');
-    assert(face.includes(`${Math.round(m.wristCircumference)} mm`), `the panel shows the report's wrist (${face}, ${m.wristCircumference})`);
+    // The panel paints the latest report within 200 ms, and a still's reports settle over its first frames
+    // (the hand's world-size median fills up): the panel's wrist is the latest report's once it has painted.
+    await until('the panel shows the latest report\'s wrist', () => doc.getElementById('fit-face').textContent.includes(`${Math.round(fits.at(-1).measures.wristCircumference)} mm`), 5000);
     assert(/^[SML] \(\d+-\d+ mm\)$/.test(suggested), `the panel suggests a size (${suggested})`);
     // The panel paints the latest report within 200 ms (a readable rate), so the hint may trail the last event briefly.
     await until('the hint is the SDK\'s advice of the latest report', () => doc.getElementById('fit-hint').textContent === fits.at(-1).advice, 5000);
