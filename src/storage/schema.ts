@@ -297,7 +297,9 @@ function validateHandScale(v: unknown): StoredHandScale | string {
   if (!isFiniteNumber(expectedError) || expectedError < 0 || expectedError > 0.2) return msg(`${p}.expectedError`, 'must be a number in 0..0.2');
   if (source !== 'card') return msg(`${p}.source`, "must be 'card'");
   if (!isIsoDateTime(measuredAt)) return msg(`${p}.measuredAt`, 'must be an ISO 8601 date-time string');
-  return { factor, expectedError, source, measuredAt };
+  const { worldPalmMm } = v;
+  if (worldPalmMm !== undefined && !(isFiniteNumber(worldPalmMm) && worldPalmMm >= 200 && worldPalmMm <= 800)) return msg(`${p}.worldPalmMm`, 'must be a number of mm in 200..800 when present');
+  return { factor, expectedError, source, measuredAt, ...(worldPalmMm !== undefined ? { worldPalmMm } : {}) };
 }
 
 function fail(path: string, what: string): Validated {

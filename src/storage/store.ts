@@ -329,7 +329,13 @@ export function createProfileStore(options: ProfileStoreOptions = {}): ProfileSt
       if (!(typeof scale.expectedError === 'number' && scale.expectedError >= 0 && scale.expectedError <= 0.2)) {
         throw new TryOnError('invalid-argument', `setHandScale(): expectedError must be a relative error in 0..0.2 (got ${JSON.stringify(scale.expectedError)}).`);
       }
-      const handScale: StoredHandScale = { factor: scale.factor, expectedError: scale.expectedError, source: 'card', measuredAt: scale.measuredAt ?? new Date().toISOString() };
+      if (scale.worldPalmMm !== undefined && !(typeof scale.worldPalmMm === 'number' && scale.worldPalmMm >= 200 && scale.worldPalmMm <= 800)) {
+        throw new TryOnError('invalid-argument', `setHandScale(): worldPalmMm, when given, is the average palm the factor is relative to, 200..800 mm (got ${JSON.stringify(scale.worldPalmMm)}).`);
+      }
+      const handScale: StoredHandScale = {
+        factor: scale.factor, expectedError: scale.expectedError, source: 'card', measuredAt: scale.measuredAt ?? new Date().toISOString(),
+        ...(scale.worldPalmMm !== undefined ? { worldPalmMm: scale.worldPalmMm } : {}),
+      };
       await store.put(SHOPPER_KEY, { ...(measurements ? { measurements } : {}), handScale });
       return handScale;
     },

@@ -90,6 +90,13 @@ export interface StoredHandScale {
   source: 'card';
   /** When it was measured, as an ISO 8601 date-time string. */
   measuredAt: string;
+  /**
+   * The average palm the factor is relative to, mm (the seven palm edges' sum the tracker brings
+   * MediaPipe's world hand to: `WORLD_PALM_MM`, docs/hands.md). Absent on hand scales stored before the
+   * world hand was brought to one size: those were relative to the world hand of the view they were
+   * measured in, and are read with a wider error.
+   */
+  worldPalmMm?: number;
 }
 
 /**

@@ -742,6 +742,22 @@ describe('shopper hand scale', () => {
     await expect(store.put(KEY, { intrinsics: intrinsics(), handScale: { factor: 1, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z' } })).rejects.toMatchObject({ code: 'invalid-argument' });
   });
 
+  it('keeps the average palm a hand scale is relative to (worldPalmMm), and rejects one out of range', async () => {
+    const ls = installLocalStorage(new FakeLocalStorage());
+    const store = createProfileStore({ backend: 'localstorage' });
+    const set = await store.setHandScale({ factor: 0.97, expectedError: 0.02, worldPalmMm: 430 });
+    expect(set).toMatchObject({ factor: 0.97, worldPalmMm: 430 });
+    expect(await createProfileStore({ backend: 'localstorage' }).getHandScale()).toEqual(set);
+    const before = ls.map.get(SHOPPER_LS);
+    for (const worldPalmMm of [0, 100, 900, Number.NaN]) {
+      await expect(store.setHandScale({ factor: 1, expectedError: 0.02, worldPalmMm })).rejects.toMatchObject({ code: 'invalid-argument' });
+    }
+    expect(ls.map.get(SHOPPER_LS)).toBe(before);
+    // A stored one out of range is corrupt, with its path; one without it (stored before) is valid.
+    expect(validateProfile({ handScale: { factor: 1, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z', worldPalmMm: 50 } })).toEqual({ ok: false, error: 'profile.handScale.worldPalmMm must be a number of mm in 200..800 when present' });
+    expect(validateProfile({ handScale: { factor: 1, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z' } })).toMatchObject({ ok: true });
+  });
+
   it('a corrupt stored hand scale makes the shopper record unusable (warned), and a new value replaces it', async () => {
     const ls = installLocalStorage(new FakeLocalStorage());
     ls.map.set(SHOPPER_LS, JSON.stringify({ schema: SCHEMA_MARKER, version: 4, profile: { handScale: { factor: 7, expectedError: 0.02, source: 'card', measuredAt: '2026-01-01T00:00:00Z' } } }));

@@ -10,6 +10,7 @@ import { TryOnError, toTryOnError } from '../../core/errors.js';
 import type { HandScaleInfo, ShopperMeasurements } from '../../core/frame-state.js';
 import { MEASUREMENT_RANGES, SHOPPER_KEY, type StoredHandScale, type StoredMeasurements } from '../../storage/index.js';
 import type { ViewerContext } from './controller.js';
+import { WORLD_PALM_MM } from '../../tracking/hand/world-size.js';
 
 /** `viewer.setMeasurements()`'s argument: mm per measure; null clears it, left out keeps it. */
 export interface MeasurementsChange {
@@ -24,7 +25,19 @@ function fromStored(m: StoredMeasurements | null): ShopperMeasurements {
   };
 }
 
-const toInfo = (s: StoredHandScale): HandScaleInfo => ({ source: 'card', factor: s.factor, expectedError: s.expectedError });
+/**
+ * A hand scale stored before the world hand was brought to one size (no `worldPalmMm`) was relative to the
+ * world hand of the view it was measured in: on the palm views of the sample photos that lies within 8 %
+ * of the average palm (397-463 mm against 430), so its error widens by 8 % (docs/hands.md).
+ */
+export const LEGACY_HAND_SCALE_ERROR = 0.08;
+
+/** The hand scale the tracker takes from a stored one: rebased onto today's average palm, or widened when it has no basis. */
+export function handScaleFromStored(s: StoredHandScale): HandScaleInfo {
+  if (s.worldPalmMm === undefined) return { source: 'card', factor: s.factor, expectedError: Math.hypot(s.expectedError, LEGACY_HAND_SCALE_ERROR) };
+  return { source: 'card', factor: (s.factor * s.worldPalmMm) / WORLD_PALM_MM, expectedError: s.expectedError };
+}
+
 
 export class MeasurementsController {
   private current: ShopperMeasurements = {};
@@ -56,7 +69,7 @@ export class MeasurementsController {
         const tape = !this.changedHere && stored, card = !this.handChangedHere && hand;
         if (!tape && !card) return;
         if (tape) this.current = fromStored(stored);
-        if (card) this.hand = toInfo(card);
+        if (card) this.hand = handScaleFromStored(card);
         this.changed(true);
       } catch (error) {
         this.ctx.emitError(toTryOnError(error, 'storage-failed', 'Could not read the stored measurements'));
@@ -129,7 +142,7 @@ export class MeasurementsController {
     let saved = store;
     if (store) {
       try {
-        await this.ctx.calibration.profileStore().setHandScale(scale);
+        await this.ctx.calibration.profileStore().setHandScale(scale ? { ...scale, worldPalmMm: WORLD_PALM_MM } : null);
       } catch (error) {
         saved = false;
         this.ctx.emitError(toTryOnError(error, 'storage-failed', 'Could not store the hand size on this device; it applies until the page closes'));
