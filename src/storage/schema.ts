@@ -80,6 +80,9 @@ export const MIGRATIONS: Readonly<Record<number, (record: JsonObject) => JsonObj
 /** The range a stored hand scale factor must lie in (a child's hand to a large adult's, over MediaPipe's average). */
 export const HAND_SCALE_RANGE: readonly [number, number] = [0.6, 1.45];
 
+/** The range a stored hand scale's `worldPalmMm` (the average palm its factor is relative to) must lie in, mm. */
+export const WORLD_PALM_RANGE_MM: readonly [number, number] = [200, 800];
+
 /** The range each stored measure must lie in, mm (adult and child heads; wrists). */
 export const MEASUREMENT_RANGES: Readonly<Record<'headCircumferenceMm' | 'wristCircumferenceMm', readonly [number, number]>> = {
   headCircumferenceMm: [450, 700],
@@ -298,7 +301,8 @@ function validateHandScale(v: unknown): StoredHandScale | string {
   if (source !== 'card') return msg(`${p}.source`, "must be 'card'");
   if (!isIsoDateTime(measuredAt)) return msg(`${p}.measuredAt`, 'must be an ISO 8601 date-time string');
   const { worldPalmMm } = v;
-  if (worldPalmMm !== undefined && !(isFiniteNumber(worldPalmMm) && worldPalmMm >= 200 && worldPalmMm <= 800)) return msg(`${p}.worldPalmMm`, 'must be a number of mm in 200..800 when present');
+  const [plo, phi] = WORLD_PALM_RANGE_MM;
+  if (worldPalmMm !== undefined && !(isFiniteNumber(worldPalmMm) && worldPalmMm >= plo && worldPalmMm <= phi)) return msg(`${p}.worldPalmMm`, `must be a number of mm in ${plo}..${phi} when present`);
   return { factor, expectedError, source, measuredAt, ...(worldPalmMm !== undefined ? { worldPalmMm } : {}) };
 }
 

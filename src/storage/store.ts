@@ -7,7 +7,7 @@ import {
   type RawBackend,
 } from './backends.js';
 import { keyResolution } from './camera.js';
-import { decodeEntry, describeError, encodeRecord, HAND_SCALE_RANGE, MEASUREMENT_RANGES, SCHEMA_VERSION, validateProfile, type DecodedEntry } from './schema.js';
+import { decodeEntry, describeError, encodeRecord, HAND_SCALE_RANGE, MEASUREMENT_RANGES, SCHEMA_VERSION, validateProfile, WORLD_PALM_RANGE_MM, type DecodedEntry } from './schema.js';
 import { SHOPPER_KEY } from './types.js';
 import type {
   MeasurementsChange,
@@ -329,8 +329,9 @@ export function createProfileStore(options: ProfileStoreOptions = {}): ProfileSt
       if (!(typeof scale.expectedError === 'number' && scale.expectedError >= 0 && scale.expectedError <= 0.2)) {
         throw new TryOnError('invalid-argument', `setHandScale(): expectedError must be a relative error in 0..0.2 (got ${JSON.stringify(scale.expectedError)}).`);
       }
-      if (scale.worldPalmMm !== undefined && !(typeof scale.worldPalmMm === 'number' && scale.worldPalmMm >= 200 && scale.worldPalmMm <= 800)) {
-        throw new TryOnError('invalid-argument', `setHandScale(): worldPalmMm, when given, is the average palm the factor is relative to, 200..800 mm (got ${JSON.stringify(scale.worldPalmMm)}).`);
+      const [plo, phi] = WORLD_PALM_RANGE_MM;
+      if (scale.worldPalmMm !== undefined && !(typeof scale.worldPalmMm === 'number' && scale.worldPalmMm >= plo && scale.worldPalmMm <= phi)) {
+        throw new TryOnError('invalid-argument', `setHandScale(): worldPalmMm, when given, is the average palm the factor is relative to, ${plo}..${phi} mm (got ${JSON.stringify(scale.worldPalmMm)}).`);
       }
       const handScale: StoredHandScale = {
         factor: scale.factor, expectedError: scale.expectedError, source: 'card', measuredAt: scale.measuredAt ?? new Date().toISOString(),
