@@ -38,7 +38,6 @@ export function handScaleFromStored(s: StoredHandScale): HandScaleInfo {
   return { source: 'card', factor: (s.factor * s.worldPalmMm) / WORLD_PALM_MM, expectedError: s.expectedError };
 }
 
-
 export class MeasurementsController {
   private current: ShopperMeasurements = {};
   private hand: HandScaleInfo | null = null;

@@ -4,7 +4,7 @@
  */
 import { projectPoint, type FitVerdict, type FrameState, type GrayImage, type HandState, type Intrinsics } from '../../plugin.js';
 import { measureBreadth, pxToMm, type BreadthMeasure } from './measure.js';
-import type { RingPlacement } from './placement.js';
+import { PROXIMAL_PHALANX, type RingPlacement } from './placement.js';
 import { SYSTEM_INFO, nearestSizeLabel, type RingSizeSystem } from './sizes.js';
 import type { RingFinger, RingSize } from './spec.js';
 
@@ -33,14 +33,13 @@ export interface FingerMeasure {
   depth: number;
 }
 
-/** The proximal phalanges (MCP, PIP landmark) in order across the hand, thumb to little finger. */
-const PHALANX_ROW: readonly (readonly [number, number])[] = [[2, 3], [5, 6], [9, 10], [13, 14], [17, 18]];
+/** The fingers in order across the hand. */
+const FINGER_ROW: readonly RingFinger[] = ['thumb', 'index', 'middle', 'ring', 'little'];
 
-/** The fingers beside the one whose MCP is `iMcp`: their proximal phalanges' landmarks (the breadth search stops between them). */
-export function neighbourFingers(iMcp: number): (readonly [number, number])[] {
-  const i = PHALANX_ROW.findIndex(([a]) => a === iMcp);
-  if (i < 0) return [];
-  return [PHALANX_ROW[i - 1], PHALANX_ROW[i + 1]].filter((x): x is readonly [number, number] => !!x);
+/** The proximal phalanges (MCP, PIP landmarks) of the fingers beside `finger` (the breadth search stops between them). */
+export function neighbourFingers(finger: RingFinger): (readonly [number, number])[] {
+  const i = FINGER_ROW.indexOf(finger);
+  return [FINGER_ROW[i - 1], FINGER_ROW[i + 1]].filter((f): f is RingFinger => !!f).map((f) => PROXIMAL_PHALANX[f]);
 }
 
 /** The image to read a finger from: the hand's own grey crop when the host supplies one, else the person mask. */
@@ -74,7 +73,7 @@ export function measureFinger(
   const lm = hand.landmarks;
   const px = measureBreadth(src.image, lm[iMcp]!, lm[iPip]!, {
     expectedHalfPx,
-    neighbours: neighbourFingers(iMcp).map(([a, b]) => [lm[a]!, lm[b]!] as const),
+    neighbours: neighbourFingers(finger).map(([a, b]) => [lm[a]!, lm[b]!] as const),
     // From just before the band to a little past it: where the ring sits, clear of the webs and knuckle.
     from: Math.max(0.05, position - 0.05),
     to: Math.min(0.9, position + 0.2),

@@ -10,10 +10,11 @@
  * MCP-PIP line, where the caller gives one): a neighbour's edge lies beyond that halfway point when the
  * fingers are apart, and fingers that touch meet at about it. Sub-pixel by a parabola through the peak and
  * its neighbours; where fingers touch, the contact line: the darkest point of a narrow crease whose two
- * flanks are both strong edges. Why the strongest and not the first: a lit finger darkens gently towards its sides (its
- * own shading, a few grey levels per px), and the background beside it can be as bright as the finger's
- * middle, so no rule on grey levels alone tells the silhouette's step from the shading; the step is the
- * stronger. Sections with a weak edge, or whose breadth is more than 35 % off the median, are dropped. A mask is read the same way (its confidence falls from 255 to 0
+ * flanks are both strong edges. Why the strongest and not the first: a lit finger darkens gently towards
+ * its sides (its own shading, a few grey levels per px), and the background beside it can be as bright as
+ * the finger's middle, so no rule on grey levels alone tells the silhouette's step from the shading; the
+ * step is the stronger. Sections with a weak edge, or whose breadth is more than 35 % off the median, are
+ * dropped. A mask is read the same way (its confidence falls from 255 to 0
  * across the edge), with its resolution limit: a 256 px mask of a 1280 px frame has 5-px cells.
  */
 import type { GrayImage, Intrinsics, Vec2 } from '../../plugin.js';
@@ -100,11 +101,21 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
   for (let k = -kr; k <= kr; k++) kernel.push(Math.exp(-(k * k) / (2 * sigma * sigma)));
   const ksum = kernel.reduce((a, b) => a + b, 0);
   const raw = new Float64Array(N), prof = new Float64Array(N), grad = new Float64Array(N);
+  const inner = Math.round((0.35 * o.expectedHalfPx) / step);
+  // A crease's flanks lie about two blur widths apart (the 1 px smoothing and the image's own blur: up to
+  // 3.5 px); a gap of 4 px with background between is wider.
+  const creaseWidth = Math.max(3.6, 0.15 * o.expectedHalfPx) / step;
+  /** Sub-pixel offset of the maximum of v at k, by a parabola through k - 1, k and k + 1 (within half a sample). */
+  const parabola = (v: (k: number) => number, k: number): number => {
+    const a = v(k - 1), b = v(k), cc = v(k + 1);
+    const den = a - 2 * b + cc;
+    return den < 0 ? Math.max(-0.5, Math.min(0.5, (0.5 * (a - cc)) / den)) : 0;
+  };
   const widths: number[] = [];
   const edges: { left: Vec2; right: Vec2 }[] = [];
   // How far a side's search may reach from the section's centre c (in samples): just past halfway to the
-  // nearest neighbouring centre line the section's line crosses on that side (a twentieth of a half-breadth past:
-  // fingers that touch meet within about that of halfway, and a neighbour 4 px away begins beyond it).
+  // nearest neighbouring centre line the section's line crosses on that side (a twentieth of a half-breadth
+  // past: fingers that touch meet within about that of halfway, and a neighbour 4 px away begins beyond it).
   const sideLimit = (c: Vec2, dir: 1 | -1): number => {
     let d = reach;
     for (const [p, q] of o.neighbours ?? []) {
@@ -145,20 +156,10 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
       prof[k] = acc / (w || ksum);
     }
     for (let k = 1; k < N - 1; k++) grad[k] = (prof[k + 1]! - prof[k - 1]!) / (2 * step);
-    const inner = Math.round((0.35 * o.expectedHalfPx) / step);
-    /** Sub-pixel offset of the maximum of v at k, by a parabola through k - 1, k and k + 1 (within half a sample). */
-    const parabola = (v: (k: number) => number, k: number): number => {
-      const a = v(k - 1), b = v(k), cc = v(k + 1);
-      const den = a - 2 * b + cc;
-      return den < 0 ? Math.max(-0.5, Math.min(0.5, (0.5 * (a - cc)) / den)) : 0;
-    };
     const edge = (dir: 1 | -1, limit: number): number | null => {
       // Fingers that touch meet at a dark crease: a darkening and a brightening, both strong, close together.
       // The strongest of the two is either flank; the contact line is the crease's darkest point. The far
       // flank may lie a little past the limit (the contact line is at about the limit).
-      // A crease's flanks lie about two blur widths apart (the 1 px smoothing and the image's own blur: up to
-      // 3.5 px); a gap of 4 px with background between is wider.
-      const creaseWidth = Math.max(3.6, 0.15 * o.expectedHalfPx) / step;
       const peaks: number[] = [];
       let bestK = -1, best = 0;
       for (let k = m + dir * inner; k > 1 && k < N - 2 && Math.abs(k - m) <= limit + creaseWidth; k += dir) {
