@@ -10,6 +10,7 @@ import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
 import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv, trackUnderCard } from './helpers/hand-render.js';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
+import { worldPalmMm } from '/src/tracking/hand/world-size.ts';
 import { placeRing } from '/src/items/ring/placement.ts';
 import { measureFinger, ringAdvice } from '/src/items/ring/fit.ts';
 import { validateRing } from '/src/items/ring/spec.ts';
@@ -17,7 +18,6 @@ import { validateRing } from '/src/items/ring/spec.ts';
 const K = { width: 1280, height: 720, fx: 1000, fy: 1000, cx: 639.5, cy: 359.5 };
 const MP = ['wrist', 'thumb-metacarpal', 'thumb-phalanx-proximal', 'thumb-phalanx-distal', 'thumb-tip',
   ...['index', 'middle', 'ring', 'pinky'].flatMap((f) => ['phalanx-proximal', 'phalanx-intermediate', 'phalanx-distal', 'tip'].map((j) => `${f}-finger-${j}`))];
-const PALM_EDGES = [[0, 5], [0, 9], [0, 13], [0, 17], [5, 9], [9, 13], [13, 17]];
 const sub = (a, b) => ({ x: a.x - b.x, y: a.y - b.y, z: a.z - b.z });
 const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
 const len = (a) => Math.hypot(a.x, a.y, a.z);
@@ -61,8 +61,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       const world = wl.map((p) => ({ x: p.x * 1000, y: p.y * 1000, z: p.z * 1000 }));
       // The rig's palm lengths over MediaPipe's world palm: logged beside the card's factor (not a scale a
       // shopper can have: MediaPipe's landmarks do not sit on the rig's joints).
-      let a = 0, b = 0;
-      for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
+      const a = worldPalmMm(truth), b = worldPalmMm(world); // the palm's seven edges, rig and MediaPipe
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
       // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
       const { hand: h, factor, prior } = trackUnderCard(hand, raw, truth, K);

@@ -11,13 +11,13 @@ import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
 import { cameraFromK, createRenderer, createRoomScene, loadRiggedHand, trackUnderCard } from './helpers/hand-render.js';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
+import { worldPalmMm } from '/src/tracking/hand/world-size.ts';
 import { readSkeleton } from '/src/items/watch/index.ts';
 
 const K = { width: 1280, height: 720, fx: 1000, fy: 1000, cx: 639.5, cy: 359.5 };
 const OFFSET_MM = 18;
 const MP = ['wrist', 'thumb-metacarpal', 'thumb-phalanx-proximal', 'thumb-phalanx-distal', 'thumb-tip',
   ...['index', 'middle', 'ring', 'pinky'].flatMap((f) => ['phalanx-proximal', 'phalanx-intermediate', 'phalanx-distal', 'tip'].map((j) => `${f}-finger-${j}`))];
-const PALM_EDGES = [[0, 5], [0, 9], [0, 13], [0, 17], [5, 9], [9, 13], [13, 17]];
 const toCv = (v) => ({ x: v.x * 1000, y: -v.y * 1000, z: -v.z * 1000 }); // scene metres -> OpenCV mm
 const sub = (a, b) => ({ x: a.x - b.x, y: a.y - b.y, z: a.z - b.z });
 const add = (a, b) => ({ x: a.x + b.x, y: a.y + b.y, z: a.z + b.z });
@@ -86,8 +86,7 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
       const joints = hand.jointsCanonical();
       const truth = MP.map((n) => toCv(joints.get(n).clone().applyMatrix4(hand.object.matrixWorld)));
       const world = wl.map((p) => ({ x: p.x * 1000, y: p.y * 1000, z: p.z * 1000 }));
-      let a = 0, b = 0;
-      for (const [i, j] of PALM_EDGES) { a += len(sub(truth[i], truth[j])); b += len(sub(world[i], world[j])); }
+      const a = worldPalmMm(truth), b = worldPalmMm(world); // the palm's seven edges, rig and MediaPipe
       const raw = [{ landmarks: lm.map((p) => ({ x: p.x * K.width - 0.5, y: p.y * K.height - 0.5 })), worldLandmarks: world, handedness: unmirrorLabel(det.handedness[0][0].categoryName), score: det.handedness[0][0].score }];
       // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
       const { hand: h, factor, prior } = trackUnderCard(hand, raw, truth, K);
