@@ -162,10 +162,12 @@ describe('watch on the rendered rigged hand with a forearm (known pose, K, scale
       const want = x.pose.startsWith('palm') ? 'palm' : x.pose.startsWith('back') ? 'back' : 'side';
       assert(x.facing === want, `${x.pose}: facing ${x.facing}`);
       assert(x.tangentDeg <= 12, `${x.pose}: the skeleton's direction ${x.tangentDeg} deg off the arm's in the image`);
-      assert(Math.abs(x.alongMm - OFFSET_MM) <= 2, `${x.pose}: ${x.alongMm} mm up the arm from the tracked wrist (offset ${OFFSET_MM})`);
-      // Side on, the thumb's base joins the wrist's silhouette where the tracked wrist puts the point (59 px
-      // short of the rig's wrist here): logged, not asserted.
-      if (want === 'side') continue;
+      // The offset from the tracked wrist, or further where the silhouette is still the hand's base there
+      // (`handBaseEnd`): side on, the thumb's base joins the wrist's silhouette where the tracked wrist (59 px
+      // short of the rig's wrist here) puts the 18 mm point, and the watch moves on up the arm to the wrist.
+      assert(x.alongMm >= OFFSET_MM - 2, `${x.pose}: ${x.alongMm} mm up the arm from the tracked wrist (offset ${OFFSET_MM})`);
+      if (want !== 'side') assert(x.alongMm <= OFFSET_MM + 2, `${x.pose}: ${x.alongMm} mm up the arm from the tracked wrist (offset ${OFFSET_MM}; face on, the base has ended by then)`);
+      else assert(x.alongMm >= OFFSET_MM + 10, `${x.pose}: ${x.alongMm} mm up the arm, past the thumb's base`);
       assert(x.acrossPx <= 0.15 * x.trueWidthPx, `${x.pose}: ${x.acrossPx} px off the arm's true centre line (arm ${x.trueWidthPx} px wide)`);
       assert(Math.abs(x.widthErrPct) <= 12, `${x.pose}: wrist width ${x.widthMm} mm vs ${x.trueWidthMm} mm (${x.widthErrPct} %)`);
     }

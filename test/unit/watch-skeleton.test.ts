@@ -15,7 +15,7 @@
  * - The walk, the try-on point and the cross-section on the arm and on bars of known width.
  */
 import {
-  awayFromHand, binarize, crossSectionWidth, pathTangent, pickTryOnPoint, removeStaircases, skeletonize, thinZhangSuen, walkSkeleton,
+  awayFromHand, binarize, crossSectionWidth, handBaseEnd, pathTangent, pickTryOnPoint, removeStaircases, skeletonize, thinZhangSuen, walkSkeleton,
 } from '../../src/items/watch/skeleton.js';
 import type { RoiImage, TryOnPoint } from '../../src/items/watch/skeleton.js';
 import type { SegmentationMask, Vec2 } from '../../src/plugin.js';
@@ -493,6 +493,49 @@ describe('cross-section of bars of known thickness', () => {
     expect(crossSectionWidth(g, { x: 19.5, y: 19.5 }, { x: 0, y: 0 }, { threshold: 0.5 })).toBeNull();
     expect(crossSectionWidth(g, { x: 19.5, y: 19.5 }, { x: 1, y: 0 }, { threshold: 0.5, maxHalfWidth: 2 })).toBeNull();
     expect(crossSectionWidth(g, { x: 19.5, y: 19.5 }, { x: 1, y: 0 }, { threshold: 0.5 })!.width).toBeCloseTo(6, 6);
+  });
+});
+
+describe('where the hand\'s base ends along the arm', () => {
+  /** A vertical silhouette, centred on x = 50, `widthAt(y)` px wide on row y; the path runs down its middle from y0. */
+  const silhouette = (widthAt: (y: number) => number, y0 = 0) => {
+    const w = 100, h = 160;
+    const data = new Uint8Array(w * h);
+    for (let y = 0; y < h; y++) {
+      const half = widthAt(y) / 2;
+      for (let x = 0; x < w; x++) if (Math.abs(x + 0.5 - 50) <= half) data[y * w + x] = 1;
+    }
+    const path: Vec2[] = [];
+    for (let y = y0; y < h; y++) path.push({ x: 49.5, y });
+    return { grid: { data, width: w, height: h, x: 0, y: 0 } as RoiImage, path };
+  };
+
+  it('the heel of the hand (70 px) narrowing to a 40 px wrist over rows 20-50: ends where the width is within 10 % of the narrowest', () => {
+    const { grid, path } = silhouette((y) => (y < 20 ? 70 : y < 50 ? 70 - (y - 20) : 40 + (y - 50) * 0.05));
+    const end = handBaseEnd(grid, path, 0, { searchLength: 100 });
+    // 1.1 x 40 = 44 px: row 46, give or take a pixel of the mask's rounding and the median of five.
+    expect(Math.abs(path[end]!.y - 46)).toBeLessThanOrEqual(2);
+    // Can fail: a stricter ratio goes further up the arm.
+    expect(path[handBaseEnd(grid, path, 0, { searchLength: 100, ratio: 1.02 })]!.y).toBeGreaterThan(48);
+  });
+
+  it('a forearm already narrow at the start (a bar, or one that widens towards the elbow) ends at once', () => {
+    expect(handBaseEnd(silhouette(() => 40).grid, silhouette(() => 40).path, 3, { searchLength: 100 })).toBe(3);
+    const widening = silhouette((y) => 40 + 0.2 * y);
+    expect(handBaseEnd(widening.grid, widening.path, 0, { searchLength: 100 })).toBe(0);
+  });
+
+  it('one narrow row (a gap in the mask) does not end the base; the search stops at searchLength', () => {
+    const { grid, path } = silhouette((y) => (y === 10 ? 10 : y < 60 ? 70 : 40));
+    expect(path[handBaseEnd(grid, path, 0, { searchLength: 120 })]!.y).toBeGreaterThanOrEqual(58);
+    // Looking only 40 px along, the narrowing at row 60 is not seen: the hand's width is the narrowest there.
+    expect(handBaseEnd(grid, path, 0, { searchLength: 40 })).toBe(0);
+  });
+
+  it('returns the start when too few widths can be read', () => {
+    const { grid } = silhouette(() => 40);
+    expect(handBaseEnd(grid, [{ x: 49.5, y: 0 }, { x: 49.5, y: 1 }], 0, { searchLength: 100 })).toBe(0);
+    expect(handBaseEnd(grid, [{ x: 5, y: 5 }, { x: 5, y: 6 }, { x: 5, y: 7 }, { x: 5, y: 8 }, { x: 5, y: 9 }, { x: 5, y: 10 }], 2, { searchLength: 100 })).toBe(2);
   });
 });
 

@@ -15,7 +15,7 @@ import {
 import { watchAdvice, wristFromTape, wristFromWidth, wristPrior, type WristEstimate } from './fit.js';
 import { buildWatch, buildWristOccluder } from './geometry.js';
 import { landmarkPlacement, placeWatch, type WatchPlacement } from './placement.js';
-import { binarize, crossSectionWidth, pathTangent, pickTryOnPoint, skeletonize, walkSkeleton } from './skeleton.js';
+import { binarize, crossSectionWidth, handBaseEnd, pathTangent, pickTryOnPoint, skeletonize, walkSkeleton } from './skeleton.js';
 import { validateWatch, type WatchProduct, type WatchSize } from './spec.js';
 
 export type { WatchProduct, WatchSize, WatchCase, WatchStrap, WatchModel, WatchFit, StrapRange, WatchHand, CaseShape, StrapMaterial } from './spec.js';
@@ -45,6 +45,8 @@ export const ROI_MAX_PX = 256;
  */
 export const MIN_WRIST_WIDTH_MM = 28;
 export const MAX_WRIST_WIDTH_MM = 90;
+/** How far up the arm from the first skeleton point past the hand the wrist's narrowest width is looked for, in palm lengths (landmark 0 to 9). */
+const BASE_SEARCH_PALMS = 0.8;
 /** Per-frame wrist estimates kept for the median (about half a second). */
 const WRIST_WINDOW = 15;
 
@@ -85,6 +87,8 @@ export function readSkeleton(mask: SegmentationMask, hand: HandState, frame: Pic
   const f = Math.min(1, ROI_MAX_PX / side);
   // The ROI as 0/1, sampled down to n x n (at most ROI_MAX_PX), unclipped: outside the mask reads 0.
   const { data: bin, width: n } = binarize(mask, { x: x0, y: y0, width: side, height: side }, 128, f);
+  // Thinning works in place: keep the silhouette for the widths along the arm.
+  const solid = bin.slice();
   const skel = skeletonize(bin, n, n);
   // Grid pixel i samples mask pixel floor(x0 + (i + 0.5) / f): at f = 1, mask pixel x0 + i.
   const toGrid = (p: Vec2): Vec2 => ({ x: (p.x - x0 + 0.5) * f - 0.5, y: (p.y - y0 + 0.5) * f - 0.5 });
@@ -96,6 +100,13 @@ export function readSkeleton(mask: SegmentationMask, hand: HandState, frame: Pic
   if (!first) return null;
   const path = first.path;
   const k = frame.intrinsics;
+  // Not on the heel of the hand: the watch goes no nearer the hand than where the silhouette has narrowed to
+  // the wrist (`handBaseEnd`), whatever the offset from landmark 0 says.
+  const wristStart = handBaseEnd({ data: solid, width: n, height: n }, path, first.index, {
+    searchLength: BASE_SEARCH_PALMS * palm * f,
+    tangentWindow: Math.max(4, Math.round(0.25 * palm * f)),
+    maxHalfWidth: 1.5 * palm * f,
+  });
   // On along the branch to the offset, measured in 3D on the lifted axis (the 2D length shrinks when the
   // arm points towards the camera).
   let chosen: SkeletonReading | null = null;
@@ -109,7 +120,7 @@ export function readSkeleton(mask: SegmentationMask, hand: HandState, frame: Pic
     tangent.y /= tl;
     const placement = placeWatch(hand.joints, hand.handedness, k, point, tangent);
     chosen = { point, tangent, placement, widthPx: null };
-    if (placement.distance >= offsetMm) break;
+    if (placement.distance >= offsetMm && i >= wristStart) break;
   }
   if (!chosen || chosen.placement.distance < 0.5 * offsetMm) return null;
   // The width across the arm at the point, from the mask's confidences (sub-pixel), in image px; the

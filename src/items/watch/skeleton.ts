@@ -531,6 +531,51 @@ export function pickTryOnPoint(paths: readonly (readonly Vec2[])[], landmarks: r
   return best;
 }
 
+// --------------------------------------------------------------------------------- the hand's base
+
+export interface HandBaseOptions {
+  /** The narrowest width is looked for this far along the path (px, the path's units). */
+  searchLength: number;
+  /** The base has ended where the width is within this factor of the narrowest (default 1.1). */
+  ratio?: number;
+  /** Half-width of the tangent's fit window, in path points (default 10). */
+  tangentWindow?: number;
+  /** The widths are read on this grid at this level (default 0.5, a 0/1 `RoiImage`). */
+  threshold?: number;
+  /** Cross-sections wider than this (px) are left out (they have run into the other hand or the body). */
+  maxHalfWidth?: number;
+}
+
+/**
+ * Where the hand's base ends along a path that leaves the hand: the first index from `fromIndex` whose
+ * cross-section width (median of five, across the path's tangent) is within `ratio` of the narrowest width
+ * found within `searchLength` along the path. The silhouette narrows from the heel of the hand (about a palm's
+ * width) to the wrist and then stays near that width up the forearm, so this is where the forearm starts.
+ * Hand landmark 0 is not always there: on the rendered hand MediaPipe puts it about 24 mm into the palm
+ * (docs/items/watch.md). Returns `fromIndex` when no width could be read.
+ */
+export function handBaseEnd(grid: PixelGrid, path: readonly Vec2[], fromIndex: number, options: HandBaseOptions): number {
+  const ratio = options.ratio ?? 1.1;
+  const half = options.tangentWindow ?? 10;
+  const section: CrossSectionOptions = { threshold: options.threshold ?? 0.5, ...(options.maxHalfWidth !== undefined ? { maxHalfWidth: options.maxHalfWidth } : {}) };
+  const widths: { index: number; width: number }[] = [];
+  let along = 0;
+  for (let i = fromIndex; i < path.length; i++) {
+    if (i > fromIndex) along += Math.hypot(path[i]!.x - path[i - 1]!.x, path[i]!.y - path[i - 1]!.y);
+    if (along > options.searchLength) break;
+    const cut = crossSectionWidth(grid, path[i]!, pathTangent(path, i, half), section);
+    if (cut) widths.push({ index: i, width: cut.width });
+  }
+  if (widths.length < 5) return fromIndex;
+  // A median of five: one section through a gap of the mask or along a finger does not end the base.
+  const smooth = widths.map((w, k) => {
+    const near = widths.slice(Math.max(0, k - 2), Math.min(widths.length, k + 3)).map((v) => v.width).sort((a, b) => a - b);
+    return { index: w.index, width: near[near.length >> 1]! };
+  });
+  const narrowest = Math.min(...smooth.map((w) => w.width));
+  return smooth.find((w) => w.width <= ratio * narrowest)!.index;
+}
+
 // ------------------------------------------------------------------------------------- cross-section
 
 export interface CrossSectionOptions {
