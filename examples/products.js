@@ -357,7 +357,7 @@ export const samplePhotos = [
 export const handSamplePhotos = [
   { file: 'hands_dorsal_spread.jpg', label: 'Two hands, backs to the camera', licence: 'see MANIFEST' },
   { file: 'hand_palm_open_wrist_videoframe.jpg', label: 'Open hand, palm to the camera', licence: 'Apache-2.0', optional: true },
-  { file: 'hand_test_image.jpg', label: 'Thumbs up', licence: 'see MANIFEST' },
+  { file: 'hand_test_image.jpg', label: 'Thumbs up (the curled finger hides the ring)', licence: 'see MANIFEST' },
 ].map((p) => ({ ...p, url: `/assets/media/hands/${p.file}` }));
 
 /** Sample wrist photos for watches: bare wrists and forearms (assets/media/hands; see assets/media/MANIFEST). */

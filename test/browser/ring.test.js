@@ -6,7 +6,7 @@ import { writeFile } from '@web/test-runner-commands';
 import * as THREE from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import '/dist/define.js';
-import { measureBreadth, measureFinger, placeRing } from '/dist/ring.js';
+import { hiddenByCurl, measureBreadth, measureFinger, placeRing } from '/dist/ring.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
@@ -175,7 +175,7 @@ describe('ring on real photos', function () {
     });
   }
 
-  for (const fist of ['hand_thumb_up.jpg', 'hand_test_image.jpg']) it(`${fist} (fists; not labelled, the phalanx is hidden): the ring is on the hand`, async () => {
+  for (const fist of ['hand_thumb_up.jpg', 'hand_test_image.jpg']) it(`${fist} (fists; not labelled, the phalanx is hidden): the curled finger hides the ring`, async () => {
     const { img } = await show(HANDS + fist);
     const state = await settle(viewer, { ready: handReady, timeoutMs: 120000 });
     const hand = state.hands[0];
@@ -183,8 +183,14 @@ describe('ring on real photos', function () {
     const c = project(state.intrinsics, p.centre);
     const xs = hand.landmarks.map((q) => q.x), ys = hand.landmarks.map((q) => q.y);
     assert(c.x >= Math.min(...xs) && c.x <= Math.max(...xs) && c.y >= Math.min(...ys) && c.y <= Math.max(...ys), 'inside the hand landmarks box');
-    results.push({ photo: fist, centre: [+c.x.toFixed(1), +c.y.toFixed(1)], facing: p.facing, faceOn: +p.faceOn.toFixed(2), hands: state.hands.length });
+    const pix = drawn(render());
+    results.push({ photo: fist, centre: [+c.x.toFixed(1), +c.y.toFixed(1)], facing: p.facing, faceOn: +p.faceOn.toFixed(2), curlDeg: +p.curlDeg.toFixed(0), drawnPx: pix.count, hands: state.hands.length });
     await screenshot(img, fist.replace(/\.\w+$/, ''));
+    // The ring finger is curled into the palm (the viewer's joints: 97 and 86 degrees at the PIP) and the palm
+    // faces the camera: its middle and end cover its base, and the ring is not drawn (on hand_test_image it
+    // was drawn at the front of the fist, where MediaPipe puts the hidden knuckle).
+    assert(hiddenByCurl(p), `${fist}: curled ${p.curlDeg.toFixed(0)} deg at the PIP, ${p.facing} to the camera`);
+    assert(pix.count === 0, `${fist}: ${pix.count} ring px drawn`);
   });
 
   it('a US 6 and a US 9 ring on the same frame: inner diameters in pixels in the ratio of the sizes, within 2 %', async () => {

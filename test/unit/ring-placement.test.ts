@@ -5,7 +5,7 @@
  * so the truth (the back of the hand after the rotation, the phalanx direction) never comes from the code
  * under test.
  */
-import { placeRing, pickHand, PROXIMAL_PHALANX } from '../../src/items/ring/placement.js';
+import { CURLED_FINGER_DEG, hiddenByCurl, placeRing, pickHand, PROXIMAL_PHALANX } from '../../src/items/ring/placement.js';
 import type { Vec3 } from '../../src/math/types.js';
 import { axisAngleMatrix, K_720, OPEN_HAND_MM, placeHand, project, rng } from '../synthetic/hand-synthetic.js';
 
@@ -119,5 +119,35 @@ describe('pickHand', () => {
     expect(pickHand(hands, 'any')).toBe(hands[0]);
     expect(pickHand([hands[2]!], 'any')).toBeNull();
     expect(pickHand([], 'any')).toBeNull();
+  });
+});
+
+describe('a curled finger hides its ring when the palm faces the camera', () => {
+  const t = { x: 20, y: -10, z: 400 };
+  /** RIGHT_PALM with the ring finger bent `deg` at the PIP towards the palm (-z, the camera), its DIP and tip with it. */
+  const curled = (deg: number): Vec3[] => {
+    const hand = RIGHT_PALM.map((p) => ({ ...p }));
+    const pip = hand[14]!;
+    const f = (deg * Math.PI) / 180;
+    for (const [i, len] of [[15, 24], [16, 42]] as const) hand[i] = { x: pip.x, y: pip.y - len * Math.cos(f), z: -len * Math.sin(f) };
+    return hand;
+  };
+  it('measures the bend at the PIP: 0 for the straight finger, the bend given', () => {
+    expect(placeRing(at(curled(0), axisAngleMatrix(0, 0, 0), t), 'Right', 'ring', 0.5).curlDeg).toBeLessThan(6);
+    for (const deg of [30, 60, 100]) {
+      const p = placeRing(at(curled(deg), axisAngleMatrix(0.2, -0.3, 0.1), t), 'Right', 'ring', 0.5);
+      // The drawn phalanx (13 to 14) leans 4 degrees off the image's vertical: within that of the bend given.
+      expect(Math.abs(p.curlDeg - deg)).toBeLessThan(6);
+    }
+  });
+  it(`from ${CURLED_FINGER_DEG} degrees with the palm to the camera, not with the back (the base of the finger shows)`, () => {
+    const palm = (deg: number) => placeRing(at(curled(deg), axisAngleMatrix(0, 0, 0), t), 'Right', 'ring', 0.5);
+    const back = (deg: number) => placeRing(at(curled(deg), axisAngleMatrix(0, Math.PI, 0), t), 'Right', 'ring', 0.5);
+    expect(palm(90).facing).toBe('palm');
+    expect(hiddenByCurl(palm(90))).toBe(true);
+    expect(hiddenByCurl(palm(70))).toBe(true);
+    expect(hiddenByCurl(palm(30))).toBe(false);
+    expect(back(90).facing).toBe('back');
+    expect(hiddenByCurl(back(90))).toBe(false);
   });
 });

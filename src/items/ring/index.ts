@@ -10,14 +10,14 @@ import {
 } from '../../plugin.js';
 import { buildFingerOccluder, buildRing } from './geometry.js';
 import { measureFinger, ringAdvice, type FingerMeasure } from './fit.js';
-import { PROXIMAL_PHALANX, pickHand, placeRing } from './placement.js';
+import { PROXIMAL_PHALANX, hiddenByCurl, pickHand, placeRing } from './placement.js';
 import { SYSTEM_INFO } from './sizes.js';
 import { validateRing, type RingProduct, type RingSize } from './spec.js';
 
 export type { RingProduct, RingSize, RingBand, RingStone, RingModel, RingFit, RingFinger, RingHand, BandProfile } from './spec.js';
 export { validateRing, MIN_BAND_THICKNESS_MM } from './spec.js';
 export * from './sizes.js';
-export { placeRing, pickHand, dorsalNormal, PROXIMAL_PHALANX } from './placement.js';
+export { placeRing, pickHand, dorsalNormal, hiddenByCurl, CURLED_FINGER_DEG, PROXIMAL_PHALANX } from './placement.js';
 export type { RingPlacement } from './placement.js';
 export { measureBreadth, pxToMm } from './measure.js';
 export type { BreadthMeasure, BreadthOptions } from './measure.js';
@@ -84,6 +84,11 @@ class RingInstance implements ItemInstance {
     }
     const [iMcp, iPip] = PROXIMAL_PHALANX[this.product.finger];
     const placement = placeRing(hand.joints, hand.handedness, this.product.finger, this.product.fit.position);
+    if (hiddenByCurl(placement)) {
+      // A fist towards the camera: the finger's own middle and end cover its base (the last measurement stays).
+      this.occluder.visible = false;
+      return { matrix: null };
+    }
     const matrix = poseToMatrix(placement.pose);
     const measure = this.product.measure === 'auto' ? measureFinger(frame, hand, placement, this.product.finger, iMcp, iPip, this.product.fit.position) : null;
     if (measure) this.measured = measure;

@@ -13,6 +13,8 @@
  *   tilts the band with the finger, and the stone is on the back of the finger whether the palm or the back
  *   faces the camera, for left and right hands. Mirroring the view does not matter: the scene is the
  *   unmirrored camera frame and `handedness` is the subject's own hand.
+ * - Curl: the bend at the PIP (thumb: IP) between the proximal phalanx and the next one. A finger curled into
+ *   a fist with the palm to the camera hides its own base behind its middle and end (`hiddenByCurl`).
  */
 import { HAND, dorsalNormal, pickHand, type Pose, type Vec3 } from '../../plugin.js';
 import type { RingFinger } from './spec.js';
@@ -25,6 +27,22 @@ export const PROXIMAL_PHALANX: Readonly<Record<RingFinger, readonly [number, num
   ring: [HAND.ringMcp, HAND.ringPip],
   little: [HAND.pinkyMcp, HAND.pinkyPip],
 };
+
+/** The joint after each finger's PIP (thumb: after its IP): with PROXIMAL_PHALANX, the bend at the PIP. */
+export const AFTER_PIP: Readonly<Record<RingFinger, number>> = {
+  thumb: HAND.thumbTip,
+  index: HAND.indexDip,
+  middle: HAND.middleDip,
+  ring: HAND.ringDip,
+  little: HAND.pinkyDip,
+};
+
+/**
+ * A finger bent at the PIP by at least this (degrees) is curled. MediaPipe's joints on the sample photos:
+ * the ring finger of open hands (palm, backs) 25-33 degrees; of fists and half-closed hands 74-134
+ * (docs/items/ring.md).
+ */
+export const CURLED_FINGER_DEG = 60;
 
 export interface RingPlacement {
   /** Ring frame to camera: origin at the band's centre, +y along the finger (to the tip), +z its top (dorsal). */
@@ -43,6 +61,16 @@ export interface RingPlacement {
   facing: 'palm' | 'back';
   /** |cos| of the angle between the palm normal and the viewing ray to the ring: 1 face-on, 0 edge-on. */
   faceOn: number;
+  /** The finger's bend at the PIP (thumb: IP), degrees: 0 straight. */
+  curlDeg: number;
+}
+
+/**
+ * Whether the band cannot be seen: the finger curled (`CURLED_FINGER_DEG`) with the palm to the camera, so its
+ * middle and end lie over its base. Seen from the back of a fist the base of the finger shows, so a ring does.
+ */
+export function hiddenByCurl(p: Pick<RingPlacement, 'curlDeg' | 'facing'>): boolean {
+  return p.curlDeg >= CURLED_FINGER_DEG && p.facing === 'palm';
 }
 
 const sub = (a: Vec3, b: Vec3): Vec3 => ({ x: a.x - b.x, y: a.y - b.y, z: a.z - b.z });
@@ -77,11 +105,13 @@ export function placeRing(joints: readonly Vec3[], handedness: 'Left' | 'Right',
   const rotation = [x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z];
   const toCamera = unit(mul(centre, -1));
   const c = dot(dorsal, toCamera);
+  const next = unit(sub(joints[AFTER_PIP[finger]]!, pip));
   return {
     pose: { rotation, translation: centre },
     centre, mcp, pip, phalanxLength, dorsal,
     fingerToPalmDeg: (Math.acos(Math.max(-1, Math.min(1, dot(y, dorsal)))) * 180) / Math.PI,
     facing: c >= 0 ? 'back' : 'palm',
     faceOn: Math.abs(c),
+    curlDeg: (Math.acos(Math.max(-1, Math.min(1, dot(y, next)))) * 180) / Math.PI,
   };
 }
