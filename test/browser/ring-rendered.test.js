@@ -8,7 +8,7 @@
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
-import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, toCv, trackUnderCard } from './helpers/hand-render.js';
+import { cameraFromK, createRenderer, createRoomScene, fingerBreadthAt, loadRiggedHand, ringPositionBelowWebs, toCv, trackUnderCard } from './helpers/hand-render.js';
 import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { worldPalmMm } from '/src/tracking/hand/world-size.ts';
 import { placeRing } from '/src/items/ring/placement.ts';
@@ -100,8 +100,11 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
         }).sort((x, y) => x - y);
         atSectionsPx = px[px.length >> 1];
       }
+      // The truth's definition against the real photos' labels' (on the proximal phalanx just distal of the
+      // webs): the band's centre by that rule on this render, as a fraction of the rig's MCP-PIP.
+      const byWebs = ringPositionBelowWebs(r, hand, camera, K, truth);
       const advice = m ? ringAdvice(m, product.sizes[3], product.sizes, 'us', 1) : null;
-      rows.push({ pose: pose.name, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), rigPalmMm: +a.toFixed(1), worldPalmMm: +b.toFixed(1), worldSizeCorrection: h.scale.worldSizeCorrection ?? 1,
+      rows.push({ pose: pose.name, websT: byWebs ? +byWebs.t.toFixed(3) : null, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), rigPalmMm: +a.toFixed(1), worldPalmMm: +b.toFixed(1), worldSizeCorrection: h.scale.worldSizeCorrection ?? 1,
         // Under the average-hand prior alone (no card): the band's depth error.
         priorDepthErrMm: +(placeRing(prior.joints, 'Right', 'ring', 0.5).centre.z - tc.z).toFixed(1), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
         trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, truthAtSectionsPx: atSectionsPx === null ? null : +atSectionsPx.toFixed(1), edgeErrPct: atSectionsPx === null ? null : +((m.px.breadthPx / atSectionsPx - 1) * 100).toFixed(1), depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
@@ -111,6 +114,8 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
     landmarker.close();
     for (const row of rows) {
       assert(row.facing === (row.pose.startsWith('palm') ? 'palm' : 'back'), `${row.pose}: facing ${row.facing}`);
+      // The truth (0.5 of the rig's MCP-PIP) is where the labels' rule puts a ring on this hand, within 0.1 (4 mm).
+      assert(row.websT !== null && Math.abs(row.websT - 0.5) <= 0.1, `${row.pose}: the band below the webs at ${row.websT} of MCP-PIP`);
       assert(row.imgErrPx <= row.breadthPx, `${row.pose}: the band ${row.imgErrPx} px from the true ring position in the image (finger ${row.breadthPx} px across)`);
       assert(row.axisDeg <= 20, `${row.pose}: axis ${row.axisDeg} deg off`);
       assert(row.topDeg <= 30, `${row.pose}: the top ${row.topDeg} deg from the back of the hand`);

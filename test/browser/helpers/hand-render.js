@@ -487,3 +487,63 @@ export function trackUnderCard(hand, raw, truthCv, K) {
   const factor = cardPlaneFactor(hand, prior, truthCv, K);
   return { hand: track({ source: 'card', factor, expectedError: 0.015 }), prior, factor };
 }
+
+/**
+ * Where a ring sits on the rendered hand's finger, by the definition the real photos' hand labels use
+ * (test/fixtures/ring-labels.json): on the proximal phalanx just distal of the interdigital webs, the band's
+ * proximal edge at the more distal of the finger's two webs (a ring slides down the finger until a web
+ * stops it). The webs come from the rendered silhouette (the hand alone, drawn white on black): walking the
+ * rig's MCP-PIP line in the image from the PIP towards the MCP, each side's half-width of the silhouette
+ * across the line jumps where the skin between this finger and its neighbour begins. Returns the band's
+ * centre on the rig's MCP-PIP axis (OpenCV mm), `bandWidthMm` / 2 distal of that web, its parameter along
+ * the axis (0 MCP, 1 PIP) and each side's web parameter; null where a web is not found (a neighbour in front).
+ * `truthCv`: the rig's 21 joints in MediaPipe's order; `mcp`, `pip`: their indices.
+ */
+export function ringPositionBelowWebs(renderer, hand, camera, K, truthCv, mcp = 13, pip = 14, bandWidthMm = 3) {
+  const parent = hand.object.parent;
+  const maskScene = new THREE.Scene();
+  maskScene.background = new THREE.Color(0x000000);
+  maskScene.overrideMaterial = new THREE.MeshBasicMaterial({ color: 0xffffff });
+  maskScene.add(hand.object);
+  maskScene.updateMatrixWorld(true);
+  const img = renderer.renderToImageData(maskScene, camera);
+  parent?.add(hand.object);
+  parent?.updateMatrixWorld(true);
+  const W = K.width, H = K.height;
+  const inside = (x, y) => {
+    const i = Math.round(x), j = Math.round(y);
+    return i >= 0 && j >= 0 && i < W && j < H && img.data[(j * W + i) * 4] > 127;
+  };
+  const proj = (q) => ({ x: (K.fx * q.x) / q.z + K.cx, y: (K.fy * q.y) / q.z + K.cy });
+  const a = proj(truthCv[mcp]), b = proj(truthCv[pip]);
+  const L = Math.hypot(b.x - a.x, b.y - a.y);
+  const u = { x: (b.x - a.x) / L, y: (b.y - a.y) / L }, n = { x: -u.y, y: u.x };
+  const halfWidth = (t, sign) => {
+    const c = { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) };
+    if (!inside(c.x, c.y)) return null;
+    for (let s = 0.5; s < L; s += 0.5) if (!inside(c.x + sign * s * n.x, c.y + sign * s * n.y) && !inside(c.x + sign * (s + 1) * n.x, c.y + sign * (s + 1) * n.y)) return s;
+    return L;
+  };
+  const webs = [-1, 1].map((sign) => {
+    const ref = [];
+    for (let t = 0.6; t <= 0.9; t += 0.02) { const h = halfWidth(t, sign); if (h !== null) ref.push(h); }
+    ref.sort((x, y) => x - y);
+    const r = ref[ref.length >> 1];
+    if (!r) return null;
+    for (let t = 0.9; t >= 0; t -= 0.0025) {
+      const h = halfWidth(t, sign);
+      if (h !== null && h > 2 * r) return t;
+    }
+    return null;
+  });
+  if (webs.some((w) => w === null)) return null;
+  const tImage = Math.max(...webs);
+  // The image parameter back on the 3D axis (perspective makes them differ slightly): bisection.
+  const at3 = (t) => ({ x: truthCv[mcp].x + t * (truthCv[pip].x - truthCv[mcp].x), y: truthCv[mcp].y + t * (truthCv[pip].y - truthCv[mcp].y), z: truthCv[mcp].z + t * (truthCv[pip].z - truthCv[mcp].z) });
+  const imageT = (t) => { const p = proj(at3(t)); return ((p.x - a.x) * u.x + (p.y - a.y) * u.y) / L; };
+  let lo = 0, hi = 1;
+  for (let k = 0; k < 40; k++) { const m = (lo + hi) / 2; if (imageT(m) < tImage) lo = m; else hi = m; }
+  const len3 = Math.hypot(truthCv[pip].x - truthCv[mcp].x, truthCv[pip].y - truthCv[mcp].y, truthCv[pip].z - truthCv[mcp].z);
+  const t = lo + bandWidthMm / 2 / len3;
+  return { centre: at3(t), t, webs, mask: img };
+}
