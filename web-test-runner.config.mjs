@@ -47,8 +47,10 @@ export default {
   files: ['test/browser/**/*.test.{js,ts}'],
   nodeResolve: true,
   reporters: [defaultReporter(), timingReporter()],
-  // 2-core CI machines; MediaPipe tasks are heavy (wasm compile + model load per test file).
-  concurrency: 1,
+  // 2-core CI machines; MediaPipe tasks are heavy (wasm compile + model load per test file). Two files at a
+  // time in one browser: MediaPipe's wasm runs on one thread, so a second page uses the second core (the
+  // whole suite took 1020 s instead of 1483 s one at a time on this machine, the same 178 tests passing).
+  concurrency: 2,
   concurrentBrowsers: 1,
   browserStartTimeout: TEN_MINUTES,
   testsStartTimeout: TEN_MINUTES,

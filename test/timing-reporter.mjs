@@ -1,6 +1,7 @@
 // Prints how long each browser test file took, slowest first, when the run ends: `npm test` should stay
-// within about 20 minutes on a 2-core machine, and this says where the minutes go. Files run one at a time
-// one or two at a time, so the time between one file's report and the next is that file's share of the run.
+// within about 20 minutes on a 2-core machine, and this says where the minutes go. Files run two at a time
+// (web-test-runner.config.mjs), so the time between one file's report and the next is that file's share of
+// the run, not its own duration: a long file overlaps the short ones beside it.
 export function timingReporter() {
   let last = 0;
   const times = [];
