@@ -481,6 +481,14 @@ export function priorOutline(prior: CardPrior, K: Intrinsics): CardQuad | null {
   return orderCorners(pts);
 }
 
+/** The weakest side an enclosing outline may have (of the best side line's score) to count as the card's. */
+const OUTER_MIN_SIDE = 0.45;
+/**
+ * How many quads of the outline search are refined. Three missed the card's outline where printed edges
+ * make many card-shaped quads (31 of 43 frames measured on the printed designs with 3, 35 with 10).
+ */
+const OUTLINE_CANDIDATES = 10;
+
 interface LineHyp {
   line: Line;
   score: number;
@@ -488,6 +496,8 @@ interface LineHyp {
   offset: number;
   /** Which image (grey, red, green, blue) shows the edge best. */
   channel: number;
+  /** The line's angle from the predicted side, radians. */
+  angle: number;
 }
 
 /**
@@ -505,41 +515,49 @@ function scoreSideLines(gs: readonly Gray[], p: Vec2, q: Vec2, n: Vec2, range: n
   const ux = (q.x - p.x) / len;
   const uy = (q.y - p.y) / len;
   const samples = Math.max(12, Math.min(60, Math.round(len * 0.6)));
+  /** The line at angle `a` (radians from the side) through the side's middle moved `o` px along n. */
+  const lineAt = (a: number, o: number): Line => ({
+    px: mx + n.x * o,
+    py: my + n.y * o,
+    dx: ux * Math.cos(a) - uy * Math.sin(a),
+    dy: ux * Math.sin(a) + uy * Math.cos(a),
+  });
+  /**
+   * The median signed gradient across the line on image g: high only where most of the span runs along
+   * one edge of one polarity.
+   */
+  const edgeScore = (g: Gray, a: number, o: number): number => {
+    const { px: bx, py: by, dx, dy } = lineAt(a, o);
+    // The rotated line's normal on the same side as n.
+    const nn = -dy * n.x + dx * n.y >= 0 ? [-dy, dx] : [dy, -dx];
+    const ds: number[] = [];
+    for (let k = 0; k < samples; k++) {
+      const t = len * 0.6 * ((k + 0.5) / samples - 0.5);
+      const sx = bx + dx * t;
+      const sy = by + dy * t;
+      const v1 = sample(g, sx + nn[0]! * 1.2, sy + nn[1]! * 1.2);
+      const v0 = sample(g, sx - nn[0]! * 1.2, sy - nn[1]! * 1.2);
+      if (Number.isNaN(v0) || Number.isNaN(v1)) continue;
+      ds.push((v1 - v0) / 2.4);
+    }
+    if (ds.length < samples * 0.6) return 0;
+    ds.sort((x, y) => x - y);
+    return Math.abs(ds[ds.length >> 1]!);
+  };
+  const ANGLE_STEP = 1.5;
   const angles: number[] = [];
-  for (let a = -12; a <= 12; a += 1.5) angles.push((a * Math.PI) / 180);
+  for (let a = -12; a <= 12; a += ANGLE_STEP) angles.push((a * Math.PI) / 180);
   const steps = Math.ceil(range);
   const grid: number[][] = [];
   const gridCh: number[][] = [];
   for (const a of angles) {
-    const ca = Math.cos(a);
-    const sa = Math.sin(a);
-    const dx = ux * ca - uy * sa;
-    const dy = ux * sa + uy * ca;
-    // The rotated line's normal on the same side as n.
-    const nn = -dy * n.x + dx * n.y >= 0 ? [-dy, dx] : [dy, -dx];
     const row: number[] = [];
     const rowCh: number[] = [];
     for (let o = -steps; o <= steps; o++) {
-      const bx = mx + n.x * o;
-      const by = my + n.y * o;
       let best = 0;
       let bestCh = 0;
       for (let ch = 0; ch < gs.length; ch++) {
-        const g = gs[ch]!;
-        const ds: number[] = [];
-        for (let k = 0; k < samples; k++) {
-          const t = len * 0.6 * ((k + 0.5) / samples - 0.5);
-          const sx = bx + dx * t;
-          const sy = by + dy * t;
-          const v1 = sample(g, sx + nn[0]! * 1.2, sy + nn[1]! * 1.2);
-          const v0 = sample(g, sx - nn[0]! * 1.2, sy - nn[1]! * 1.2);
-          if (Number.isNaN(v0) || Number.isNaN(v1)) continue;
-          ds.push((v1 - v0) / 2.4);
-        }
-        if (ds.length < samples * 0.6) continue;
-        // The median signed gradient: high only where most of the span runs along one edge of one polarity.
-        ds.sort((x, y) => x - y);
-        const v = Math.abs(ds[ds.length >> 1]!);
+        const v = edgeScore(gs[ch]!, a, o);
         if (v > best) {
           best = v;
           bestCh = ch;
@@ -570,22 +588,39 @@ function scoreSideLines(gs: readonly Gray[], p: Vec2, q: Vec2, n: Vec2, range: n
         }
       // A maximum on the window's border is where the search stopped, not an edge.
       if (!isMax || j === 0 || j === grid[i]!.length - 1) continue;
-      const a = angles[i]!;
-      const dx = ux * Math.cos(a) - uy * Math.sin(a);
-      const dy = ux * Math.sin(a) + uy * Math.cos(a);
-      const o = j - steps;
-      out.push({ line: { px: mx + n.x * o, py: my + n.y * o, dx, dy }, score: v / top, offset: o, channel: gridCh[i]![j]! });
+      out.push({ line: lineAt(angles[i]!, j - steps), score: v / top, offset: j - steps, channel: gridCh[i]![j]!, angle: angles[i]! });
     }
   }
   out.sort((a, b) => b.score - a.score);
-  return out.slice(0, 10);
+  // The grid's 1.5 degrees and 1 px are coarse: over a small card's side that is 1-2 px at the corners, enough
+  // to read a right quad's perspective aspect 15-20 % off. Each kept line is refined on its own image
+  // (0.25 degrees, 0.25 px) before quads are built from them.
+  const kept = out.slice(0, 10);
+  for (const h of kept) {
+    const g = gs[h.channel]!;
+    let best = { a: h.angle, o: h.offset, v: edgeScore(g, h.angle, h.offset) };
+    for (let da = -ANGLE_STEP; da <= ANGLE_STEP + 1e-9; da += 0.25) {
+      for (let doff = -1; doff <= 1 + 1e-9; doff += 0.25) {
+        const a = h.angle + (da * Math.PI) / 180;
+        const o = h.offset + doff;
+        const v = edgeScore(g, a, o);
+        if (v > best.v) best = { a, o, v };
+      }
+    }
+    h.line = lineAt(best.a, best.o);
+    h.offset = best.o;
+    h.angle = best.a;
+  }
+  return kept;
 }
 
 /**
  * Searches the four sides of the card around the outline the face predicts (region coordinates) and
- * returns the quads whose sides score best together at the card's shape, best first: a pair of long
- * sides and a pair of short sides whose spacing gives the card's aspect (so a barcode band or a printed
- * panel edge cannot stand in for a card edge) at 0.7-1.4 times the predicted size.
+ * returns the quads whose sides score best together at the card's shape, the card's likely outline first:
+ * a pair of long sides and a pair of short sides whose spacing gives the card's aspect (so a barcode band
+ * or a printed panel edge cannot stand in for a card edge) at 0.75-1.33 times the predicted size, whose
+ * pose agrees with the face; an outline enclosing the best-scoring quad with real edges on all four sides
+ * goes before it.
  */
 function searchAroundOutline(
   gs: readonly Gray[], outline: CardQuad, toFull: (p: Vec2) => Vec2, K: Intrinsics, prior: CardPrior, log?: (m: string) => void,
@@ -612,7 +647,7 @@ function searchAroundOutline(
   log?.(`outline search: side lines ${sides.map((s) => s.map((h) => `${h.offset}:${h.score.toFixed(2)}`).join(' ')).join(' | ')}`);
   if (sides.some((s) => !s.length)) return [];
   const area0 = quadArea(outline);
-  const found: { quad: CardQuad; score: number; ch: number[] }[] = [];
+  const found: { quad: CardQuad; score: number; ch: number[]; weakest: number; aspectErr: number; fitPx: number }[] = [];
   for (const a of sides[0]!)
     for (const b of sides[1]!)
       for (const cc of sides[2]!)
@@ -641,24 +676,34 @@ function searchAroundOutline(
           }
           if (pose.reprojectionErrorPx > 2 || !checkPrior(pose.depthMm, pose.normal, { ...prior, depthRatio: 1.2, maxTiltDeg: 25 }).ok) continue;
           // Tie-break towards the outer quad (a printed frame just inside the edge scores alike).
-          found.push({ quad, score: a.score + b.score + cc.score + d.score + 0.1 * rel, ch: [a.channel, b.channel, cc.channel, d.channel] });
+          found.push({
+            quad, score: a.score + b.score + cc.score + d.score + 0.1 * rel, ch: [a.channel, b.channel, cc.channel, d.channel],
+            weakest: Math.min(a.score, b.score, cc.score, d.score), aspectErr: Math.abs(aspect / CARD_ASPECT - 1), fitPx: pose.reprojectionErrorPx,
+          });
         }
   found.sort((x, y) => y.score - x.score);
   log?.(`outline search: ${found.length} card-shaped quads consistent with the face, best ${found.slice(0, 3).map((f) => f.score.toFixed(2)).join(', ')}`);
-  // Of the quads nearly as well supported as the best, the outermost first: a printed band or frame edge
-  // a few pixels inside the card's edge scores alike, and the card encloses it.
+  const ordered: typeof found = [];
   if (found.length) {
-    const near = found.filter((f) => f.score >= found[0]!.score - 0.45);
-    const rest = found.filter((f) => f.score < found[0]!.score - 0.45);
-    near.sort((x, y) => quadArea(y.quad) - quadArea(x.quad));
-    found.splice(0, found.length, ...near.slice(0, 2), found[0]!, ...near.slice(2), ...rest);
+    const best = found[0]!;
+    // A printed panel, band or frame edge is often stronger than the card's own edge against skin or hair,
+    // so the best-scoring quad can be an inner one; the card's outline then encloses it with every side a
+    // real edge (on the renders of six printed designs, test/browser/card-designs.test.js, 5-30 % larger in
+    // area). The largest such quad that is card-shaped and consistent with the face goes first.
+    const outer = found
+      .filter((f) => f.weakest >= OUTER_MIN_SIDE && f.aspectErr <= 0.1 && f.fitPx <= 1 && quadArea(f.quad) <= 1.35 * quadArea(best.quad) && encloses(f.quad, best.quad, 1.5))
+      .sort((x, y) => quadArea(y.quad) - quadArea(x.quad))[0];
+    if (outer) ordered.push(outer);
+    // Then, of the quads nearly as well supported as the best, the two outermost, the best, and the rest.
+    const near = found.filter((f) => f.score >= best.score - 0.45).sort((x, y) => quadArea(y.quad) - quadArea(x.quad));
+    for (const f of [...near.slice(0, 2), best, ...near.slice(2), ...found]) if (!ordered.includes(f)) ordered.push(f);
   }
   // Each side is refined on the image that showed it (a white card on light skin differs in blue, not grey).
-  return found.filter((f, i) => found.indexOf(f) === i).slice(0, 3).map((f) => {
-    const ordered = orderCorners(f.quad);
-    // orderCorners may rotate the start: side i of `ordered` runs from ordered[i], which is f.quad[k + i].
-    const k = f.quad.findIndex((p) => p.x === ordered[0].x && p.y === ordered[0].y);
-    return { quad: ordered, channels: [0, 1, 2, 3].map((i) => gs[f.ch[(k + i) % 4]!]!) };
+  return ordered.slice(0, OUTLINE_CANDIDATES).map((f) => {
+    const corners = orderCorners(f.quad);
+    // orderCorners may rotate the start: side i of `corners` runs from corners[i], which is f.quad[k + i].
+    const k = f.quad.findIndex((p) => p.x === corners[0].x && p.y === corners[0].y);
+    return { quad: corners, channels: [0, 1, 2, 3].map((i) => gs[f.ch[(k + i) % 4]!]!) };
   });
 }
 
@@ -674,8 +719,8 @@ function quadArea(q: readonly Vec2[]): number {
   return Math.abs(a) / 2;
 }
 
-/** Whether every corner of `inner` lies inside (or within 1 px of) the convex quad `outer`. */
-function encloses(outer: readonly Vec2[], inner: readonly Vec2[]): boolean {
+/** Whether every corner of `inner` lies inside (or within `tolPx` of) the convex quad `outer`. */
+function encloses(outer: readonly Vec2[], inner: readonly Vec2[], tolPx = 1): boolean {
   let sign = 0;
   for (let i = 0; i < 4; i++) {
     const a = outer[i]!;
@@ -689,7 +734,7 @@ function encloses(outer: readonly Vec2[], inner: readonly Vec2[]): boolean {
       const a = outer[i]!;
       const b = outer[(i + 1) % 4]!;
       const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
-      if ((s * ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x))) / len < -1) return false;
+      if ((s * ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x))) / len < -tolPx) return false;
     }
     return true;
   });
