@@ -707,6 +707,86 @@ function searchAroundOutline(
   });
 }
 
+/** A refined outline whose aspect is this far off the card's is tried with each side moved to fit it. */
+const ASPECT_COMPLETION_MIN = 0.03;
+/** Those tries run only while no consistent candidate is at least this confident. */
+const COMPLETION_BELOW_CONFIDENCE = 0.9;
+
+/**
+ * The quads made from `quad` (region coordinates, corners in order) by moving one side parallel to
+ * itself, within 35 % of the short side either way, until the perspective aspect (`rectangleAspect`
+ * through K, full-image coordinates by `toFull`) is the card's: one per side where such a place exists
+ * (a move under 1 px is left out). Exported for tests.
+ */
+export function aspectCompletions(quad: CardQuad, toFull: (p: Vec2) => Vec2, K: Intrinsics): CardQuad[] {
+  const lineOf = (a: Vec2, b: Vec2): Line => {
+    const l = Math.hypot(b.x - a.x, b.y - a.y) || 1;
+    return { px: a.x, py: a.y, dx: (b.x - a.x) / l, dy: (b.y - a.y) / l };
+  };
+  const lines = [0, 1, 2, 3].map((i) => lineOf(quad[i]!, quad[(i + 1) % 4]!));
+  const cx = (quad[0].x + quad[1].x + quad[2].x + quad[3].x) / 4;
+  const cy = (quad[0].y + quad[1].y + quad[2].y + quad[3].y) / 4;
+  const short = Math.min(Math.hypot(quad[1].x - quad[0].x, quad[1].y - quad[0].y), Math.hypot(quad[2].x - quad[1].x, quad[2].y - quad[1].y));
+  const out: CardQuad[] = [];
+  for (let i = 0; i < 4; i++) {
+    const l = lines[i]!;
+    // Outward normal of side i.
+    let nx = -l.dy;
+    let ny = l.dx;
+    if (nx * (l.px - cx) + ny * (l.py - cy) < 0) {
+      nx = -nx;
+      ny = -ny;
+    }
+    const moved = (delta: number): CardQuad | null => {
+      const ls = lines.slice();
+      ls[i] = { ...l, px: l.px + nx * delta, py: l.py + ny * delta };
+      const pts: Vec2[] = [];
+      for (let k = 0; k < 4; k++) {
+        const x = intersect(ls[(k + 3) % 4]!, ls[k]!);
+        if (!x) return null;
+        pts.push(x);
+      }
+      return pts as CardQuad;
+    };
+    const err = (delta: number): number => {
+      const q = moved(delta);
+      return q ? Math.log(rectangleAspect(q.map(toFull), K) / CARD_ASPECT) : NaN;
+    };
+    // Scan for a sign change of the log-aspect error, then bisect.
+    const steps = 28;
+    const span = 0.35 * short;
+    let best: number | null = null;
+    let prevD = -span;
+    let prevE = err(prevD);
+    for (let k = 1; k <= steps; k++) {
+      const d = -span + (2 * span * k) / steps;
+      const e = err(d);
+      if (Number.isFinite(prevE) && Number.isFinite(e) && Math.sign(prevE) !== Math.sign(e)) {
+        let lo = prevD;
+        let hi = d;
+        let elo = prevE;
+        for (let it = 0; it < 30; it++) {
+          const mid = (lo + hi) / 2;
+          const em = err(mid);
+          if (!Number.isFinite(em)) break;
+          if (Math.sign(em) === Math.sign(elo)) {
+            lo = mid;
+            elo = em;
+          } else hi = mid;
+        }
+        const root = (lo + hi) / 2;
+        if (best === null || Math.abs(root) < Math.abs(best)) best = root;
+      }
+      prevD = d;
+      prevE = e;
+    }
+    if (best === null || Math.abs(best) < 1) continue;
+    const q = moved(best);
+    if (q) out.push(q);
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------------
 
 function quadArea(q: readonly Vec2[]): number {
@@ -979,9 +1059,33 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
       options.debug?.(`predicted outline ${JSON.stringify(outline.map((p) => [+p.x.toFixed(1), +p.y.toFixed(1)]))}`);
       const local = outline.map((p) => ({ x: p.x - rx, y: p.y - ry })) as CardQuad;
       const channels = [g, ...colourChannels()];
+      const outlined: { det: CardDetection; sideImages: Gray[] }[] = [];
       for (const { quad, channels: sideImages } of searchAroundOutline(channels, local, (p) => ({ x: p.x + rx, y: p.y + ry }), K, options.expected!, options.debug)) {
         const d = refineCandidate(sideImages, quad, NaN, 2.5);
-        if (d) refined.push(d);
+        if (d) {
+          refined.push(d);
+          outlined.push({ det: d, sideImages });
+        }
+      }
+      // Three sides right and the fourth on a printed edge (a barcode band's lower edge 5 mm inside the
+      // card's) make an outline that is not card-shaped: the card's known aspect says where the fourth side
+      // must be, so each side in turn is moved there and refined; a more confident result replaces the
+      // outline. Only while nothing confident is found (each try is a refinement), on the three most
+      // confident consistent outlines.
+      const confident = refined.some((d) => d.faceConsistent === true && d.confidence >= COMPLETION_BELOW_CONFIDENCE);
+      if (!confident) {
+        const tries = outlined
+          .filter(({ det }) => det.faceConsistent === true && Math.abs(det.aspect / CARD_ASPECT - 1) >= ASPECT_COMPLETION_MIN)
+          .sort((a, b) => b.det.confidence - a.det.confidence)
+          .slice(0, 3);
+        for (const { det, sideImages } of tries) {
+          let best: CardDetection | null = null;
+          for (const moved of aspectCompletions(det.corners.map((p) => ({ x: p.x - rx, y: p.y - ry })) as CardQuad, (p) => ({ x: p.x + rx, y: p.y + ry }), K)) {
+            const c = refineCandidate(sideImages, moved, NaN, 2.5);
+            if (c && c.faceConsistent === true && c.confidence > (best?.confidence ?? det.confidence)) best = c;
+          }
+          if (best) refined[refined.indexOf(det)] = best;
+        }
       }
     }
     const best = pickCard(refined);
