@@ -707,6 +707,12 @@ function searchAroundOutline(
   });
 }
 
+/**
+ * How far (of the card's short side) a printed frame may lie inside the card's edge for the enclosing
+ * outline to win over it: an ID's frame 1.5-2 mm inside is 3-4 % of the 54 mm side.
+ */
+const PRINTED_FRAME_MARGIN = 0.12;
+
 /** A refined outline whose aspect is this far off the card's is tried with each side moved to fit it. */
 const ASPECT_COMPLETION_MIN = 0.03;
 /** Those tries run only while no consistent candidate is at least this confident. */
@@ -714,7 +720,7 @@ const COMPLETION_BELOW_CONFIDENCE = 0.9;
 
 /**
  * The quads made from `quad` (region coordinates, corners in order) by moving one side parallel to
- * itself, within 35 % of the short side either way, until the perspective aspect (`rectangleAspect`
+ * itself, outwards by up to 35 % of the short side, until the perspective aspect (`rectangleAspect`
  * through K, full-image coordinates by `toFull`) is the card's: one per side where such a place exists
  * (a move under 1 px is left out). Exported for tests.
  */
@@ -752,14 +758,16 @@ export function aspectCompletions(quad: CardQuad, toFull: (p: Vec2) => Vec2, K: 
       const q = moved(delta);
       return q ? Math.log(rectangleAspect(q.map(toFull), K) / CARD_ASPECT) : NaN;
     };
-    // Scan for a sign change of the log-aspect error, then bisect.
-    const steps = 28;
+    // Scan outwards for a sign change of the log-aspect error, then bisect. Only outwards: printed edges lie
+    // inside the card, so an outline on one is too small, never too large (moved inwards, a side of a
+    // card read on its edge jumps to a printed frame inside it and gives the aspect back).
+    const steps = 14;
     const span = 0.35 * short;
     let best: number | null = null;
-    let prevD = -span;
+    let prevD = 0;
     let prevE = err(prevD);
     for (let k = 1; k <= steps; k++) {
-      const d = -span + (2 * span * k) / steps;
+      const d = (span * k) / steps;
       const e = err(d);
       if (Number.isFinite(prevE) && Number.isFinite(e) && Math.sign(prevE) !== Math.sign(e)) {
         let lo = prevD;
@@ -964,18 +972,27 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     };
     /**
      * With a face prior: of the candidates consistent with the face, the most confident one, or the outermost
-     * quad enclosing it that is at least 0.85 times as confident and at most 1.2 times its area (a printed frame
-     * or box just inside the edge is enclosed by the card and, at a near-card size, passes the distance check
-     * too; a larger quad is the card plus its surroundings). Without one, or when none is consistent:
+     * quad enclosing it that is at least 0.85 times as confident, at most 1.2 times its area and with every
+     * corner within 8 % of the short side (3 px at least) of its corners (a printed frame just inside the
+     * edge is enclosed by the card and, at a near-card size, passes the distance check too; a larger quad,
+     * or one with a side far out, is the card plus its surroundings). Without one, or when none is consistent:
      * confident, then larger quads.
      */
     const pickCard = (list: CardDetection[]): CardDetection | null => {
       const consistent = list.filter((d) => d.faceConsistent === true);
       if (consistent.length) {
         const best = consistent.reduce((a, b) => (b.confidence > a.confidence ? b : a));
-        // An enclosing quad nearly as confident is the card around a printed box.
+        // An enclosing quad nearly as confident, every corner close to the best's, is the card around a
+        // printed frame just inside its edge. One side far out is the card plus an edge beside it (a white
+        // card's side taken on the skin 15 px beyond it, 0.82 confident against the card's 0.93).
+        const short = Math.min(Math.hypot(best.corners[1].x - best.corners[0].x, best.corners[1].y - best.corners[0].y), Math.hypot(best.corners[2].x - best.corners[1].x, best.corners[2].y - best.corners[1].y));
+        const frameMargin = Math.max(3, PRINTED_FRAME_MARGIN * short);
         const outer = consistent.filter(
-          (d) => d.confidence >= 0.85 * best.confidence && quadArea(d.corners) <= 1.2 * quadArea(best.corners) && encloses(d.corners, best.corners),
+          (d) =>
+            d.confidence >= 0.85 * best.confidence &&
+            quadArea(d.corners) <= 1.2 * quadArea(best.corners) &&
+            encloses(d.corners, best.corners) &&
+            d.corners.every((c, i) => Math.hypot(c.x - best.corners[i]!.x, c.y - best.corners[i]!.y) <= frameMargin),
         );
         return outer.sort((a, b) => quadArea(b.corners) - quadArea(a.corners))[0] ?? best;
       }

@@ -4,7 +4,8 @@
 // dark skin, white hair on light skin, short dark hair), through three cameras (58, 65 and 72 degrees
 // horizontal, 640x480), 350-600 mm, head tilts up to 15 degrees. Each frame is rendered once (three.js,
 // SwiftShader) and goes through what measureCardScale() runs on a frozen frame (`measureCardOnFrame`, with
-// the face the tracker builds from FaceLandmarker's points on the render).
+// the face the tracker builds from FaceLandmarker's points on the render and the iris edges fitted on it,
+// as the tracking worker does).
 //
 // Ground truth comes from the renderer's known geometry, not from the code under test. Each photo is sized
 // from the hand labels in test/fixtures/iris-labels.json where it has any (the labelled horizontal iris
@@ -27,6 +28,7 @@ import { createFaceLandmarker } from './helpers/mediapipe.js';
 import { CARD_DESIGNS, apply, createCardScene, project as projectK, rotation } from './helpers/card-scene.js';
 import { ID1_CARD_MM, irisFromFaceLandmarks } from '/src/calibration/card-scale.ts';
 import { FaceStateBuilder } from '/src/tracking/face-state.ts';
+import { eyePixelsOf, fitFaceIrises } from '/src/tracking/iris-edges.ts';
 import { measureCardOnFrame } from '/src/elements/card-flow.ts';
 
 const OPENCV_URL = '/assets/opencv/index.js';
@@ -115,7 +117,15 @@ describe('ID-1 card ruler on printed card designs (renders with known geometry)'
             const lms = face.detect(frame).faceLandmarks[0];
             if (!lms) continue;
             const px = lms.map((q) => ({ x: q.x * W - 0.5, y: q.y * H - 0.5 }));
-            const tracked = new FaceStateBuilder().build(px, p.cam.K, 0, 11.7);
+            // As the tracking worker does: the irises' limbus edges fitted on the frame (the iris centres and
+            // the face's scale then come from them where the fit is trusted).
+            const packed = new Float32Array(px.length * 3);
+            px.forEach((q, i) => {
+              packed[i * 3] = q.x;
+              packed[i * 3 + 1] = q.y;
+            });
+            const iris = fitFaceIrises(packed, W, H, (box) => eyePixelsOf(frame.data, W, box.x, box.y, box.width, box.height), 0);
+            const tracked = new FaceStateBuilder().build(px, p.cam.K, 0, 11.7, iris);
             const dbg = DEBUG_FRAMES.includes(frameNo - 1);
             if (dbg) {
               const w = ID1_CARD_MM.width / 2;
