@@ -713,6 +713,51 @@ function searchAroundOutline(
  */
 const PRINTED_FRAME_MARGIN = 0.12;
 
+/**
+ * A margin is smooth when the median grey step between neighbouring samples along it is at most this
+ * (grey levels) or 0.3 times the step just outside it. On the renders of six printed designs the right
+ * outlines' margins read 0-0.3 (those of an ID card's printed frame up to 6), outlines through hair or a
+ * photo box 2-11 on the side that is wrong.
+ */
+const SMOOTH_MARGIN = 0.5;
+
+/**
+ * The texture of the band 2.5 px inside and 2.5 px outside each side of a quad (image `g`'s coordinates):
+ * the median absolute grey step between samples 1 px apart along the middle 70 % of the side.
+ */
+export function marginTexture(g: Gray, quad: readonly Vec2[]): { inside: number; outside: number }[] {
+  const cx = (quad[0]!.x + quad[1]!.x + quad[2]!.x + quad[3]!.x) / 4;
+  const cy = (quad[0]!.y + quad[1]!.y + quad[2]!.y + quad[3]!.y) / 4;
+  const out: { inside: number; outside: number }[] = [];
+  for (let i = 0; i < 4; i++) {
+    const a = quad[i]!;
+    const b = quad[(i + 1) % 4]!;
+    const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
+    const ux = (b.x - a.x) / len;
+    const uy = (b.y - a.y) / len;
+    let nx = -uy;
+    let ny = ux;
+    if (nx * ((a.x + b.x) / 2 - cx) + ny * ((a.y + b.y) / 2 - cy) < 0) {
+      nx = -nx;
+      ny = -ny;
+    }
+    const band = (offset: number): number => {
+      const steps: number[] = [];
+      let prev = NaN;
+      for (let t = 0.15 * len; t <= 0.85 * len; t += 1) {
+        const v = sample(g, a.x + ux * t + nx * offset, a.y + uy * t + ny * offset);
+        if (Number.isFinite(prev) && Number.isFinite(v)) steps.push(Math.abs(v - prev));
+        prev = v;
+      }
+      if (!steps.length) return Infinity;
+      steps.sort((x, y) => x - y);
+      return steps[steps.length >> 1]!;
+    };
+    out.push({ inside: band(-2.5), outside: band(2.5) });
+  }
+  return out;
+}
+
 /** A refined outline whose aspect is this far off the card's is tried with each side moved to fit it. */
 const ASPECT_COMPLETION_MIN = 0.03;
 /** Those tries run only while no consistent candidate is at least this confident. */
@@ -913,6 +958,8 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     const fine = keep(new cv.Mat());
     cv.GaussianBlur(gray, fine, new cv.Size(5, 5), 1, 1, cv.BORDER_DEFAULT);
     const g: Gray = { data: Float32Array.from(fine.data as Uint8Array), width: rw, height: rh };
+    /** The region's grey as it is (no smoothing), for the texture of the card's margins. */
+    const raw: Gray = { data: Float32Array.from(gray.data as Uint8Array), width: rw, height: rh };
     /** Red, green and blue of the region, smoothed like `g` (for the outline search). */
     const colourChannels = (): Gray[] => {
       const planes = keep(new cv.MatVector());
@@ -955,7 +1002,14 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
         return null;
       }
       const shape = Math.min(aspectErr / (tol / 2), fitPx / 0.5);
-      const confidence = Math.min(1, ref.support / 0.9) * Math.exp(-(shape ** 2)) * Math.exp(-((ref.residual / 0.6) ** 2));
+      // Scattered edge points say the outline may follow texture instead of an edge, unless the card's
+      // margins inside every side are smooth: then the scatter comes from beyond the edge (a dark card
+      // against dark hair), and the line through them is still the card's.
+      const margins = marginTexture(raw, ref.corners);
+      const smooth = margins.every((m) => m.inside <= SMOOTH_MARGIN || (Number.isFinite(m.outside) && m.inside <= 0.3 * m.outside));
+      const scatter = smooth ? 1 : Math.exp(-((ref.residual / 0.6) ** 2));
+      const confidence = Math.min(1, ref.support / 0.9) * Math.exp(-(shape ** 2)) * scatter;
+      log?.(`  margins inside|outside ${margins.map((m) => `${m.inside.toFixed(1)}|${m.outside.toFixed(1)}`).join(' ')}${smooth ? ' smooth' : ''}`);
       const det: CardDetection = { corners: full, confidence, aspect, edgeResidualPx: ref.residual, edgeSupport: ref.support, depthMm: pose ? pose.depthMm : NaN };
       if (options.expected && !pose) {
         det.faceConsistent = false;

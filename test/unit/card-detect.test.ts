@@ -1,7 +1,7 @@
-// aspectCompletions (src/calibration/card-detect.ts): an outline with three of the card's sides and the fourth
+// card-detect.ts helpers. aspectCompletions: an outline with three of the card's sides and the fourth
 // on a printed edge inside the card is completed by moving that side to where the card's aspect puts it.
 import { describe, expect, it } from '@jest/globals';
-import { aspectCompletions, orderCorners, type CardQuad } from '../../src/calibration/card-detect.js';
+import { aspectCompletions, marginTexture, orderCorners, type CardQuad } from '../../src/calibration/card-detect.js';
 import { ID1_CARD_MM, rectangleAspect } from '../../src/calibration/card-scale.js';
 import { projectPoint } from '../../src/math/camera.js';
 import type { Intrinsics, Vec2 } from '../../src/math/types.js';
@@ -46,5 +46,41 @@ describe('aspectCompletions', () => {
 
   it('gives nothing for an outline that is already card-shaped', () => {
     expect(aspectCompletions(cardAt(450, 5, 5), id, K)).toEqual([]);
+  });
+});
+
+describe('marginTexture', () => {
+  // A 120x90 image: a smooth card (grey 40) on hair-like texture (grey 10-70 at random per pixel).
+  const W = 120;
+  const H = 90;
+  const data = new Float32Array(W * H);
+  let seed = 99;
+  const rnd = () => {
+    seed = (Math.imul(seed, 1664525) + 1013904223) >>> 0;
+    return seed / 4294967296;
+  };
+  const card = { x0: 30, y0: 25, x1: 90, y1: 63 };
+  for (let y = 0; y < H; y++)
+    for (let x = 0; x < W; x++) {
+      const inCard = x >= card.x0 && x <= card.x1 && y >= card.y0 && y <= card.y1;
+      data[y * W + x] = inCard ? 40 : 10 + 60 * rnd();
+    }
+  const g = { data, width: W, height: H };
+  const quad = (dx: number): Vec2[] => [
+    { x: card.x0, y: card.y0 }, { x: card.x1 + dx, y: card.y0 }, { x: card.x1 + dx, y: card.y1 }, { x: card.x0, y: card.y1 },
+  ];
+
+  it('reads the card margins smooth and the surround textured', () => {
+    for (const m of marginTexture(g, quad(0))) {
+      expect(m.inside).toBeLessThan(0.5);
+      expect(m.outside).toBeGreaterThan(3);
+    }
+  });
+
+  it('reads the margin of a side moved out onto the texture as textured', () => {
+    const m = marginTexture(g, quad(8));
+    // Side 1 (the right one) now lies 8 px out in the texture: its inside band is texture too.
+    expect(m[1]!.inside).toBeGreaterThan(3);
+    expect(m[3]!.inside).toBeLessThan(0.5);
   });
 });
