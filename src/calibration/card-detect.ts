@@ -113,6 +113,12 @@ export interface CardDetection {
   tiltFromFaceDeg?: number;
   /** When `faceConsistent` is false: why, for the shopper. */
   doubt?: string;
+  /**
+   * Present with `expected` when the card seems to go on beyond a side (0 TL-TR, 1 TR-BR, 2 BR-BL, 3 BL-TL):
+   * just outside that side the image has the colour of the card's margin inside the opposite side, so the
+   * outline is probably a printed box or band inside the card. `measureCardScale()` then opens the editor.
+   */
+  cardBeyondSide?: number;
   reason?: undefined;
 }
 
@@ -758,6 +764,54 @@ export function marginTexture(g: Gray, quad: readonly Vec2[]): { inside: number;
   return out;
 }
 
+/**
+ * Colour distance (RGB, 0-255 a channel) under which the band just outside a side counts as the card's own
+ * margin colour. On the renders of six printed designs: 0-2 for outlines on a printed box inside the card
+ * (the card's pale margin beyond an ID's photo box), at least 24 beyond a right outline (a dark card against
+ * dark hair), and 40-400 elsewhere.
+ */
+const CARD_COLOUR_BEYOND = 12;
+
+/**
+ * The side of `quad` (region coordinates, corners in order) just outside which the image has the colour of
+ * the band just inside the opposite side (median colours along the middle 60 %, 2.5 px from the sides), or
+ * null: the card then goes on beyond that side.
+ */
+export function cardBeyondSide(rgb: readonly Gray[], quad: readonly Vec2[]): number | null {
+  const cx = (quad[0]!.x + quad[1]!.x + quad[2]!.x + quad[3]!.x) / 4;
+  const cy = (quad[0]!.y + quad[1]!.y + quad[2]!.y + quad[3]!.y) / 4;
+  const band = (i: number, offset: number): number[] | null => {
+    const a = quad[i]!;
+    const b = quad[(i + 1) % 4]!;
+    const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
+    let nx = -(b.y - a.y) / len;
+    let ny = (b.x - a.x) / len;
+    if (nx * ((a.x + b.x) / 2 - cx) + ny * ((a.y + b.y) / 2 - cy) < 0) {
+      nx = -nx;
+      ny = -ny;
+    }
+    const medians: number[] = [];
+    for (const g of rgb) {
+      const v: number[] = [];
+      for (let t = 0.2 * len; t <= 0.8 * len; t += 1) {
+        const x = sample(g, a.x + ((b.x - a.x) * t) / len + nx * offset, a.y + ((b.y - a.y) * t) / len + ny * offset);
+        if (Number.isFinite(x)) v.push(x);
+      }
+      if (v.length < 4) return null;
+      v.sort((p, q) => p - q);
+      medians.push(v[v.length >> 1]!);
+    }
+    return medians;
+  };
+  for (let i = 0; i < 4; i++) {
+    const outside = band(i, 2.5);
+    const opposite = band((i + 2) % 4, -2.5);
+    if (!outside || !opposite) continue;
+    if (Math.hypot(...outside.map((v, k) => v - opposite[k]!)) < CARD_COLOUR_BEYOND) return i;
+  }
+  return null;
+}
+
 /** A refined outline whose aspect is this far off the card's is tried with each side moved to fit it. */
 const ASPECT_COMPLETION_MIN = 0.03;
 /** Those tries run only while no consistent candidate is at least this confident. */
@@ -960,8 +1014,12 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     const g: Gray = { data: Float32Array.from(fine.data as Uint8Array), width: rw, height: rh };
     /** The region's grey as it is (no smoothing), for the texture of the card's margins. */
     const raw: Gray = { data: Float32Array.from(gray.data as Uint8Array), width: rw, height: rh };
-    /** Red, green and blue of the region, smoothed like `g` (for the outline search). */
-    const colourChannels = (): Gray[] => {
+    /** Red, green and blue of the region, smoothed like `g` (the outline search) or as they are (the margins' colour). */
+    let rgb: Gray[] | null = null;
+    let rgbRaw: Gray[] | null = null;
+    const colourChannels = (): Gray[] => (rgb ??= splitColour(true));
+    const rawColourChannels = (): Gray[] => (rgbRaw ??= splitColour(false));
+    const splitColour = (smooth: boolean): Gray[] => {
       const planes = keep(new cv.MatVector());
       cv.split(roi, planes);
       const out: Gray[] = [];
@@ -969,8 +1027,8 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
         const plane = planes.get(c);
         const sm = new cv.Mat();
         try {
-          cv.GaussianBlur(plane, sm, new cv.Size(5, 5), 1, 1, cv.BORDER_DEFAULT);
-          out.push({ data: Float32Array.from(sm.data as Uint8Array), width: rw, height: rh });
+          if (smooth) cv.GaussianBlur(plane, sm, new cv.Size(5, 5), 1, 1, cv.BORDER_DEFAULT);
+          out.push({ data: Float32Array.from((smooth ? sm : plane).data as Uint8Array), width: rw, height: rh });
         } finally {
           plane.delete();
           sm.delete();
@@ -1021,6 +1079,11 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
         if (check.angle !== undefined) det.tiltFromFaceDeg = check.angle;
         if (check.doubt) det.doubt = check.doubt;
         log?.(`  refined: confidence ${confidence.toFixed(2)}, depth ${pose.depthMm.toFixed(0)} mm (x${check.ratio.toFixed(2)} expected), tilt from face ${check.angle?.toFixed(1)} deg: ${check.ok ? 'consistent' : 'inconsistent'}`);
+        const beyond = cardBeyondSide(rawColourChannels(), ref.corners);
+        if (beyond !== null) {
+          det.cardBeyondSide = beyond;
+          log?.(`  the card's margin colour continues beyond side ${beyond}`);
+        }
       }
       return det;
     };

@@ -115,6 +115,7 @@ async function measureFrame(
   const unsure = unsureDetection(detection, options.minConfidence);
   if (!scale) reason = own('card.reason.no-pose');
   else if (detection.faceConsistent === false) reason = detection.doubt ?? own('card.reason.not-on-face');
+  else if (detection.cardBeyondSide !== undefined) reason = own('card.reason.inside');
   else if (unsure) reason = own(unsure);
   else if (!scale.plausible) {
     const iris = scale.irisDiameterMm;

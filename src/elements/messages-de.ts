@@ -60,6 +60,7 @@ const DE: Messages = {
   'card.reason.not-on-face': 'der gefundene Umriss passt nicht zu einer Karte auf Ihrer Stirn',
   'card.reason.faint': 'die Kanten der Karte sind schwach',
   'card.reason.shape': 'der gefundene Umriss hat nicht ganz die Form einer Karte',
+  'card.reason.inside': 'die Karte scheint über den gefundenen Umriss hinauszugehen (vielleicht ein aufgedrucktes Feld auf der Karte)',
   'card.reason.iris': 'der gefundene Umriss ergibt eine unplausible Iris von {iris}',
   'card.reason.not-by-hand': 'der gefundene Umriss passt nicht zu einer Karte neben Ihren Fingern',
   'card.reason.hand-tilt': 'die Karte ist gegen Ihre Hand geneigt; halten Sie sie flach, in der Ebene Ihrer Handfläche',

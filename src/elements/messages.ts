@@ -69,6 +69,7 @@ const EN = {
   'card.reason.not-on-face': 'the outline found does not match a card on your forehead',
   'card.reason.faint': 'the card edges are faint',
   'card.reason.shape': 'the outline found is not quite card-shaped',
+  'card.reason.inside': 'the card seems to go on beyond the outline found (perhaps a printed box on the card)',
   'card.reason.iris': 'the outline found gives an implausible iris of {iris}',
   'card.reason.not-by-hand': 'the outline found does not match a card held beside your fingers',
   'card.reason.hand-tilt': 'the card is tilted against your hand; hold it flat, in the plane of your palm',
