@@ -1,7 +1,7 @@
 // card-detect.ts helpers. aspectCompletions: an outline with three of the card's sides and the fourth
 // on a printed edge inside the card is completed by moving that side to where the card's aspect puts it.
 import { describe, expect, it } from '@jest/globals';
-import { aspectCompletions, marginTexture, orderCorners, type CardQuad } from '../../src/calibration/card-detect.js';
+import { aspectCompletions, cardBeyondSide, marginTexture, orderCorners, type CardQuad } from '../../src/calibration/card-detect.js';
 import { ID1_CARD_MM, rectangleAspect } from '../../src/calibration/card-scale.js';
 import { projectPoint } from '../../src/math/camera.js';
 import type { Intrinsics, Vec2 } from '../../src/math/types.js';
@@ -82,5 +82,32 @@ describe('marginTexture', () => {
     // Side 1 (the right one) now lies 8 px out in the texture: its inside band is texture too.
     expect(m[1]!.inside).toBeGreaterThan(3);
     expect(m[3]!.inside).toBeLessThan(0.5);
+  });
+});
+
+describe('cardBeyondSide', () => {
+  // RGB planes, 130x90: skin-coloured surround, a pale card (x 20-100, y 20-70) with a brown photo box
+  // (x 30-55, y 28-62) printed on it.
+  const W = 130;
+  const H = 90;
+  const plane = (skin: number, pale: number, box: number) => {
+    const data = new Float32Array(W * H);
+    for (let y = 0; y < H; y++)
+      for (let x = 0; x < W; x++) {
+        const inCard = x >= 20 && x <= 100 && y >= 20 && y <= 70;
+        const inBox = x >= 30 && x <= 55 && y >= 28 && y <= 62;
+        data[y * W + x] = inBox ? box : inCard ? pale : skin;
+      }
+    return { data, width: W, height: H };
+  };
+  const rgb = [plane(200, 233, 141), plane(150, 239, 127), plane(130, 228, 114)];
+  const quad = (left: number): Vec2[] => [{ x: left, y: 20 }, { x: 100, y: 20 }, { x: 100, y: 70 }, { x: left, y: 70 }];
+
+  it('finds the side past which the card goes on (an outline whose left side is the photo box edge)', () => {
+    expect(cardBeyondSide(rgb, quad(30))).toBe(3);
+  });
+
+  it('finds none on the card outline itself', () => {
+    expect(cardBeyondSide(rgb, quad(20))).toBeNull();
   });
 });
