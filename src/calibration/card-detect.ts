@@ -230,6 +230,32 @@ interface Gray {
 
 const sample = (g: Gray, x: number, y: number): number => bilinear(g.data, g.width, g.height, x, y);
 
+/** The shorter of a quad's first two sides (corners in order), px. */
+function shortSide(q: readonly Vec2[]): number {
+  return Math.min(Math.hypot(q[1]!.x - q[0]!.x, q[1]!.y - q[0]!.y), Math.hypot(q[2]!.x - q[1]!.x, q[2]!.y - q[1]!.y));
+}
+
+/**
+ * Side i of a quad (corners in order, from corner i to corner i + 1): its ends, length, unit direction and
+ * the unit normal pointing away from the quad's centre.
+ */
+function sideFrame(quad: readonly Vec2[], i: number): { a: Vec2; b: Vec2; len: number; ux: number; uy: number; nx: number; ny: number } {
+  const a = quad[i]!;
+  const b = quad[(i + 1) % 4]!;
+  const cx = (quad[0]!.x + quad[1]!.x + quad[2]!.x + quad[3]!.x) / 4;
+  const cy = (quad[0]!.y + quad[1]!.y + quad[2]!.y + quad[3]!.y) / 4;
+  const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
+  const ux = (b.x - a.x) / len;
+  const uy = (b.y - a.y) / len;
+  let nx = -(b.y - a.y) / len;
+  let ny = (b.x - a.x) / len;
+  if (nx * ((a.x + b.x) / 2 - cx) + ny * ((a.y + b.y) / 2 - cy) < 0) {
+    nx = -nx;
+    ny = -ny;
+  }
+  return { a, b, len, ux, uy, nx, ny };
+}
+
 interface Line {
   /** Point on the line and unit direction. */
   px: number;
@@ -417,28 +443,11 @@ function refineQuad(
     const lines: Line[] = [];
     let rs = 0;
     let ss = 0;
-    const size = Math.min(
-      Math.hypot(cur[1].x - cur[0].x, cur[1].y - cur[0].y),
-      Math.hypot(cur[2].x - cur[1].x, cur[2].y - cur[1].y),
-    );
+    const size = shortSide(cur);
     // Corner radius 3.18 mm is 5.9 % of the short side: trim 12 % of every side at each end.
     const search = pass === 0 ? firstSearch ?? Math.max(4, Math.min(7, size * 0.07)) : 2;
-    const ccx = (cur[0].x + cur[1].x + cur[2].x + cur[3].x) / 4;
-    const ccy = (cur[0].y + cur[1].y + cur[2].y + cur[3].y) / 4;
     for (let i = 0; i < 4; i++) {
-      const p0 = cur[i]!;
-      const p1 = cur[(i + 1) % 4]!;
-      const mx = (p0.x + p1.x) / 2 - ccx;
-      const my = (p0.y + p1.y) / 2 - ccy;
-      let nx = -(p1.y - p0.y);
-      let ny = p1.x - p0.x;
-      const nl = Math.hypot(nx, ny);
-      nx /= nl;
-      ny /= nl;
-      if (nx * mx + ny * my < 0) {
-        nx = -nx;
-        ny = -ny;
-      }
+      const { a: p0, b: p1, nx, ny } = sideFrame(cur, i);
       // A quad from the outline search is already on its sides: faint edges count there (1.5 grey levels).
       const fit = refineSide(Array.isArray(g) ? (g as readonly Gray[])[i]! : (g as Gray), p0, p1, search, 0.12, { x: nx, y: ny }, firstSearch === undefined ? 3 : 1.5);
       if (!fit) {
@@ -631,23 +640,10 @@ function scoreSideLines(gs: readonly Gray[], p: Vec2, q: Vec2, n: Vec2, range: n
 function searchAroundOutline(
   gs: readonly Gray[], outline: CardQuad, toFull: (p: Vec2) => Vec2, K: Intrinsics, prior: CardPrior, log?: (m: string) => void,
 ): { quad: CardQuad; channels: Gray[] }[] {
-  const c = { x: (outline[0].x + outline[1].x + outline[2].x + outline[3].x) / 4, y: (outline[0].y + outline[1].y + outline[2].y + outline[3].y) / 4 };
-  const sideLen = (i: number) => Math.hypot(outline[(i + 1) % 4]!.x - outline[i]!.x, outline[(i + 1) % 4]!.y - outline[i]!.y);
-  const size = Math.min(sideLen(0), sideLen(1));
-  const range = Math.max(6, 0.45 * size);
+  const range = Math.max(6, 0.45 * shortSide(outline));
   const sides: LineHyp[][] = [];
   for (let i = 0; i < 4; i++) {
-    const p = outline[i]!;
-    const q = outline[(i + 1) % 4]!;
-    let nx = -(q.y - p.y);
-    let ny = q.x - p.x;
-    const nl = Math.hypot(nx, ny) || 1;
-    nx /= nl;
-    ny /= nl;
-    if (nx * ((p.x + q.x) / 2 - c.x) + ny * ((p.y + q.y) / 2 - c.y) < 0) {
-      nx = -nx;
-      ny = -ny;
-    }
+    const { a: p, b: q, nx, ny } = sideFrame(outline, i);
     sides.push(scoreSideLines(gs, p, q, { x: nx, y: ny }, range));
   }
   log?.(`outline search: side lines ${sides.map((s) => s.map((h) => `${h.offset}:${h.score.toFixed(2)}`).join(' ')).join(' | ')}`);
@@ -702,10 +698,17 @@ function searchAroundOutline(
     if (outer) ordered.push(outer);
     // Then, of the quads nearly as well supported as the best, the two outermost, the best, and the rest.
     const near = found.filter((f) => f.score >= best.score - 0.45).sort((x, y) => quadArea(y.quad) - quadArea(x.quad));
-    for (const f of [...near.slice(0, 2), best, ...near.slice(2), ...found]) if (!ordered.includes(f)) ordered.push(f);
+    const taken = new Set(ordered);
+    for (const f of [...near.slice(0, 2), best, ...near.slice(2), ...found]) {
+      if (ordered.length >= OUTLINE_CANDIDATES) break;
+      if (!taken.has(f)) {
+        taken.add(f);
+        ordered.push(f);
+      }
+    }
   }
   // Each side is refined on the image that showed it (a white card on light skin differs in blue, not grey).
-  return ordered.slice(0, OUTLINE_CANDIDATES).map((f) => {
+  return ordered.map((f) => {
     const corners = orderCorners(f.quad);
     // orderCorners may rotate the start: side i of `corners` runs from corners[i], which is f.quad[k + i].
     const k = f.quad.findIndex((p) => p.x === corners[0].x && p.y === corners[0].y);
@@ -732,21 +735,9 @@ const SMOOTH_MARGIN = 0.5;
  * the median absolute grey step between samples 1 px apart along the middle 70 % of the side.
  */
 export function marginTexture(g: Gray, quad: readonly Vec2[]): { inside: number; outside: number }[] {
-  const cx = (quad[0]!.x + quad[1]!.x + quad[2]!.x + quad[3]!.x) / 4;
-  const cy = (quad[0]!.y + quad[1]!.y + quad[2]!.y + quad[3]!.y) / 4;
   const out: { inside: number; outside: number }[] = [];
   for (let i = 0; i < 4; i++) {
-    const a = quad[i]!;
-    const b = quad[(i + 1) % 4]!;
-    const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
-    const ux = (b.x - a.x) / len;
-    const uy = (b.y - a.y) / len;
-    let nx = -uy;
-    let ny = ux;
-    if (nx * ((a.x + b.x) / 2 - cx) + ny * ((a.y + b.y) / 2 - cy) < 0) {
-      nx = -nx;
-      ny = -ny;
-    }
+    const { a, len, ux, uy, nx, ny } = sideFrame(quad, i);
     const band = (offset: number): number => {
       const steps: number[] = [];
       let prev = NaN;
@@ -778,23 +769,13 @@ const CARD_COLOUR_BEYOND = 12;
  * null: the card then goes on beyond that side.
  */
 export function cardBeyondSide(rgb: readonly Gray[], quad: readonly Vec2[]): number | null {
-  const cx = (quad[0]!.x + quad[1]!.x + quad[2]!.x + quad[3]!.x) / 4;
-  const cy = (quad[0]!.y + quad[1]!.y + quad[2]!.y + quad[3]!.y) / 4;
   const band = (i: number, offset: number): number[] | null => {
-    const a = quad[i]!;
-    const b = quad[(i + 1) % 4]!;
-    const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
-    let nx = -(b.y - a.y) / len;
-    let ny = (b.x - a.x) / len;
-    if (nx * ((a.x + b.x) / 2 - cx) + ny * ((a.y + b.y) / 2 - cy) < 0) {
-      nx = -nx;
-      ny = -ny;
-    }
+    const { a, len, ux, uy, nx, ny } = sideFrame(quad, i);
     const medians: number[] = [];
     for (const g of rgb) {
       const v: number[] = [];
       for (let t = 0.2 * len; t <= 0.8 * len; t += 1) {
-        const x = sample(g, a.x + ((b.x - a.x) * t) / len + nx * offset, a.y + ((b.y - a.y) * t) / len + ny * offset);
+        const x = sample(g, a.x + ux * t + nx * offset, a.y + uy * t + ny * offset);
         if (Number.isFinite(x)) v.push(x);
       }
       if (v.length < 4) return null;
@@ -829,19 +810,11 @@ export function aspectCompletions(quad: CardQuad, toFull: (p: Vec2) => Vec2, K: 
     return { px: a.x, py: a.y, dx: (b.x - a.x) / l, dy: (b.y - a.y) / l };
   };
   const lines = [0, 1, 2, 3].map((i) => lineOf(quad[i]!, quad[(i + 1) % 4]!));
-  const cx = (quad[0].x + quad[1].x + quad[2].x + quad[3].x) / 4;
-  const cy = (quad[0].y + quad[1].y + quad[2].y + quad[3].y) / 4;
-  const short = Math.min(Math.hypot(quad[1].x - quad[0].x, quad[1].y - quad[0].y), Math.hypot(quad[2].x - quad[1].x, quad[2].y - quad[1].y));
+  const short = shortSide(quad);
   const out: CardQuad[] = [];
   for (let i = 0; i < 4; i++) {
     const l = lines[i]!;
-    // Outward normal of side i.
-    let nx = -l.dy;
-    let ny = l.dx;
-    if (nx * (l.px - cx) + ny * (l.py - cy) < 0) {
-      nx = -nx;
-      ny = -ny;
-    }
+    const { nx, ny } = sideFrame(quad, i);
     const moved = (delta: number): CardQuad | null => {
       const ls = lines.slice();
       ls[i] = { ...l, px: l.px + nx * delta, py: l.py + ny * delta };
@@ -1090,7 +1063,7 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     /**
      * With a face prior: of the candidates consistent with the face, the most confident one, or the outermost
      * quad enclosing it that is at least 0.85 times as confident, at most 1.2 times its area and with every
-     * corner within 8 % of the short side (3 px at least) of its corners (a printed frame just inside the
+     * corner within 12 % of the short side (3 px at least) of its corners (a printed frame just inside the
      * edge is enclosed by the card and, at a near-card size, passes the distance check too; a larger quad,
      * or one with a side far out, is the card plus its surroundings). Without one, or when none is consistent:
      * confident, then larger quads.
@@ -1102,8 +1075,7 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
         // An enclosing quad nearly as confident, every corner close to the best's, is the card around a
         // printed frame just inside its edge. One side far out is the card plus an edge beside it (a white
         // card's side taken on the skin 15 px beyond it, 0.82 confident against the card's 0.93).
-        const short = Math.min(Math.hypot(best.corners[1].x - best.corners[0].x, best.corners[1].y - best.corners[0].y), Math.hypot(best.corners[2].x - best.corners[1].x, best.corners[2].y - best.corners[1].y));
-        const frameMargin = Math.max(3, PRINTED_FRAME_MARGIN * short);
+        const frameMargin = Math.max(3, PRINTED_FRAME_MARGIN * shortSide(best.corners));
         const outer = consistent.filter(
           (d) =>
             d.confidence >= 0.85 * best.confidence &&
@@ -1191,10 +1163,12 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
     const outline = options.expected ? priorOutline(options.expected, K) : null;
     if (outline) {
       options.debug?.(`predicted outline ${JSON.stringify(outline.map((p) => [+p.x.toFixed(1), +p.y.toFixed(1)]))}`);
-      const local = outline.map((p) => ({ x: p.x - rx, y: p.y - ry })) as CardQuad;
+      const toFull = (p: Vec2): Vec2 => ({ x: p.x + rx, y: p.y + ry });
+      const toRegion = (p: Vec2): Vec2 => ({ x: p.x - rx, y: p.y - ry });
+      const local = outline.map(toRegion) as CardQuad;
       const channels = [g, ...colourChannels()];
       const outlined: { det: CardDetection; sideImages: Gray[] }[] = [];
-      for (const { quad, channels: sideImages } of searchAroundOutline(channels, local, (p) => ({ x: p.x + rx, y: p.y + ry }), K, options.expected!, options.debug)) {
+      for (const { quad, channels: sideImages } of searchAroundOutline(channels, local, toFull, K, options.expected!, options.debug)) {
         const d = refineCandidate(sideImages, quad, NaN, 2.5);
         if (d) {
           refined.push(d);
@@ -1214,7 +1188,7 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
           .slice(0, 3);
         for (const { det, sideImages } of tries) {
           let best: CardDetection | null = null;
-          for (const moved of aspectCompletions(det.corners.map((p) => ({ x: p.x - rx, y: p.y - ry })) as CardQuad, (p) => ({ x: p.x + rx, y: p.y + ry }), K)) {
+          for (const moved of aspectCompletions(det.corners.map(toRegion) as CardQuad, toFull, K)) {
             const c = refineCandidate(sideImages, moved, NaN, 2.5);
             if (c && c.faceConsistent === true && c.confidence > (best?.confidence ?? det.confidence)) best = c;
           }
