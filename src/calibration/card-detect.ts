@@ -793,6 +793,24 @@ export function cardBeyondSide(rgb: readonly Gray[], quad: readonly Vec2[]): num
   return null;
 }
 
+/** `quad` (corners in order) with side i (corner i to i + 1) moved `delta` px along its outward normal; null when sides do not meet. */
+export function moveSide(quad: CardQuad, i: number, delta: number): CardQuad | null {
+  const lineOf = (a: Vec2, b: Vec2): Line => {
+    const l = Math.hypot(b.x - a.x, b.y - a.y) || 1;
+    return { px: a.x, py: a.y, dx: (b.x - a.x) / l, dy: (b.y - a.y) / l };
+  };
+  const lines = [0, 1, 2, 3].map((k) => lineOf(quad[k]!, quad[(k + 1) % 4]!));
+  const { nx, ny } = sideFrame(quad, i);
+  lines[i] = { ...lines[i]!, px: lines[i]!.px + nx * delta, py: lines[i]!.py + ny * delta };
+  const pts: Vec2[] = [];
+  for (let k = 0; k < 4; k++) {
+    const x = intersect(lines[(k + 3) % 4]!, lines[k]!);
+    if (!x) return null;
+    pts.push(x);
+  }
+  return pts as CardQuad;
+}
+
 /** A refined outline whose aspect is this far off the card's is tried with each side moved to fit it. */
 const ASPECT_COMPLETION_MIN = 0.03;
 /** Those tries run only while no consistent candidate is at least this confident. */
@@ -801,31 +819,14 @@ const COMPLETION_BELOW_CONFIDENCE = 0.9;
 /**
  * The quads made from `quad` (region coordinates, corners in order) by moving one side parallel to
  * itself, outwards by up to 35 % of the short side, until the perspective aspect (`rectangleAspect`
- * through K, full-image coordinates by `toFull`) is the card's: one per side where such a place exists
+ * through K, full-image coordinates by `toFull`) is the card's: one per side (of `sides`) where such a place exists
  * (a move under 1 px is left out). Exported for tests.
  */
-export function aspectCompletions(quad: CardQuad, toFull: (p: Vec2) => Vec2, K: Intrinsics): CardQuad[] {
-  const lineOf = (a: Vec2, b: Vec2): Line => {
-    const l = Math.hypot(b.x - a.x, b.y - a.y) || 1;
-    return { px: a.x, py: a.y, dx: (b.x - a.x) / l, dy: (b.y - a.y) / l };
-  };
-  const lines = [0, 1, 2, 3].map((i) => lineOf(quad[i]!, quad[(i + 1) % 4]!));
+export function aspectCompletions(quad: CardQuad, toFull: (p: Vec2) => Vec2, K: Intrinsics, sides: readonly number[] = [0, 1, 2, 3]): CardQuad[] {
   const short = shortSide(quad);
   const out: CardQuad[] = [];
-  for (let i = 0; i < 4; i++) {
-    const l = lines[i]!;
-    const { nx, ny } = sideFrame(quad, i);
-    const moved = (delta: number): CardQuad | null => {
-      const ls = lines.slice();
-      ls[i] = { ...l, px: l.px + nx * delta, py: l.py + ny * delta };
-      const pts: Vec2[] = [];
-      for (let k = 0; k < 4; k++) {
-        const x = intersect(ls[(k + 3) % 4]!, ls[k]!);
-        if (!x) return null;
-        pts.push(x);
-      }
-      return pts as CardQuad;
-    };
+  for (const i of sides) {
+    const moved = (delta: number): CardQuad | null => moveSide(quad, i, delta);
     const err = (delta: number): number => {
       const q = moved(delta);
       return q ? Math.log(rectangleAspect(q.map(toFull), K) / CARD_ASPECT) : NaN;
@@ -1194,6 +1195,28 @@ export function detectCardWithCv(cv: OpenCV, image: ImageLike, options: CardDete
           }
           if (best) refined[refined.indexOf(det)] = best;
         }
+      }
+      // A consistent outline past one side of which the card's own margin colour goes on has that side on a
+      // printed edge inside the card (an ID's frame 1.5 mm in, a barcode band's edge 1-2 mm in). That side
+      // alone is searched further out, at every pixel up to `PRINTED_FRAME_MARGIN` of the short side (a
+      // small card's perspective aspect is too noisy to say where), each start refined; the most confident
+      // result that is consistent and past which the card's colour no longer goes on replaces the outline,
+      // whatever its confidence: the outline itself is known to be inside the card, and the replacement's
+      // own confidence decides between measuring and the corner editor (pre-filled nearer the card).
+      for (const { det, sideImages } of outlined) {
+        const at = refined.indexOf(det);
+        if (at < 0 || det.faceConsistent !== true || det.cardBeyondSide === undefined) continue;
+        const side = det.cardBeyondSide;
+        const local = det.corners.map(toRegion) as CardQuad;
+        const reach = Math.max(3, PRINTED_FRAME_MARGIN * shortSide(local));
+        let best: CardDetection | null = null;
+        for (let delta = 1.5; delta <= reach + 1e-9; delta += 1) {
+          const moved = moveSide(local, side, delta);
+          const c = moved && refineCandidate(sideImages, moved, NaN, 1.5);
+          if (c && c.faceConsistent === true && c.cardBeyondSide === undefined && c.confidence > (best?.confidence ?? 0)) best = c;
+        }
+        options.debug?.(`  beyond side ${side}: ${best ? `completed, confidence ${best.confidence.toFixed(2)}` : 'no completion'}`);
+        if (best) refined[at] = best;
       }
     }
     const best = pickCard(refined);

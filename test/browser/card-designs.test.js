@@ -171,11 +171,15 @@ describe('ID-1 card ruler on printed card designs (renders with known geometry)'
     const errs = measured.map((r) => Math.abs(r.pdErr));
     const covered = measured.filter((r) => Math.abs(r.pdErr) <= 2.5 * r.pdSigma).length;
     const worstCorner = Math.max(...measured.map((r) => r.cornerPx));
+    // The corner editor opens pre-filled with the doubtful frames' outlines: how near the card they are.
+    const doubtful = withFace.filter((r) => r.status === 'doubtful' && r.cornerPx !== undefined);
+    const prefilledNear = doubtful.filter((r) => r.cornerPx <= 2).length;
     lines.push(
       `face found on ${withFace.length}/${rows.length} frames; card measured on ${measured.length}/${withFace.length} of them (target 90 %), ` +
         `${withFace.filter((r) => r.status === 'doubtful').length} doubtful (corner editor), ${withFace.filter((r) => r.status === 'not-found').length} not found; ` +
         `PD error median ${(100 * median(errs)).toFixed(2)} % (target 1 %), worst ${(100 * Math.max(...errs)).toFixed(2)} % (target 2.5 %); ` +
-        `worst measured corner ${worstCorner.toFixed(2)} px; |error| <= 2.5 stated sigma on ${covered}/${measured.length}`,
+        `worst measured corner ${worstCorner.toFixed(2)} px; |error| <= 2.5 stated sigma on ${covered}/${measured.length}; ` +
+        `doubtful outlines within 2 px (editor pre-filled near the card): ${prefilledNear}/${doubtful.length}`,
     );
     for (const design of CARD_DESIGNS) {
       const d = withFace.filter((r) => r.design === design);
@@ -193,5 +197,8 @@ describe('ID-1 card ruler on printed card designs (renders with known geometry)'
     assert(worstCorner <= 2, `a measured (auto-confirmable) card is ${worstCorner.toFixed(2)} px off`);
     assert(median(errs) <= 0.01, `PD median error ${(100 * median(errs)).toFixed(2)} %`);
     assert(covered >= 0.9 * measured.length, `stated PD error covers the observed one on ${covered} of ${measured.length} frames`);
+    // An outline on a printed frame or band just inside the card's edge (the card's colour goes on past a
+    // side) is searched further out: 3 of the 7 doubtful frames are pre-filled within 2 px (1 before).
+    assert(prefilledNear >= 3, `only ${prefilledNear} of ${doubtful.length} doubtful outlines within 2 px of the card`);
   });
 });

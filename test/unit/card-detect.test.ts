@@ -1,7 +1,7 @@
 // card-detect.ts helpers. aspectCompletions: an outline with three of the card's sides and the fourth
 // on a printed edge inside the card is completed by moving that side to where the card's aspect puts it.
 import { describe, expect, it } from '@jest/globals';
-import { aspectCompletions, cardBeyondSide, marginTexture, orderCorners, type CardQuad } from '../../src/calibration/card-detect.js';
+import { aspectCompletions, cardBeyondSide, marginTexture, moveSide, orderCorners, type CardQuad } from '../../src/calibration/card-detect.js';
 import { ID1_CARD_MM, rectangleAspect } from '../../src/calibration/card-scale.js';
 import { projectPoint } from '../../src/math/camera.js';
 import type { Intrinsics, Vec2 } from '../../src/math/types.js';
@@ -27,6 +27,25 @@ function cardAt(z: number, yawDeg: number, pitchDeg: number, yCutMm = ID1_CARD_M
 }
 
 const maxDist = (a: readonly Vec2[], b: readonly Vec2[]) => Math.max(...a.map((p, i) => Math.hypot(p.x - b[i]!.x, p.y - b[i]!.y)));
+
+describe('moveSide', () => {
+  it('moves one side along its outward normal and keeps the other three lines', () => {
+    const quad: CardQuad = [{ x: 100, y: 100 }, { x: 200, y: 100 }, { x: 200, y: 160 }, { x: 100, y: 160 }];
+    // Side 2 runs from corner 2 to corner 3 (the lower side): outwards is down.
+    expect(moveSide(quad, 2, 4)).toEqual([{ x: 100, y: 100 }, { x: 200, y: 100 }, { x: 200, y: 164 }, { x: 100, y: 164 }]);
+    // Side 3 (the left side) inwards by 2.5 px.
+    const left = moveSide(quad, 3, -2.5)!;
+    expect(left[0]!.x).toBeCloseTo(102.5, 9);
+    expect(left[3]!.x).toBeCloseTo(102.5, 9);
+    expect(left[1]).toEqual(quad[1]);
+    // A tilted quad: the moved side stays parallel, `delta` px from where it was.
+    const tilted = cardAt(450, 10, -8);
+    const moved = moveSide(tilted, 1, 3)!;
+    const { x: ax, y: ay } = tilted[1]!;
+    const dx = tilted[2]!.x - ax, dy = tilted[2]!.y - ay, l = Math.hypot(dx, dy);
+    for (const p of [moved[1]!, moved[2]!]) expect(Math.abs(((p.x - ax) * dy - (p.y - ay) * dx) / l)).toBeCloseTo(3, 6);
+  });
+});
 
 describe('aspectCompletions', () => {
   it('moves the side on a band edge 5 mm inside the card back onto the card edge', () => {
