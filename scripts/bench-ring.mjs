@@ -8,6 +8,9 @@
 //   - grayHandCrop(frame, landmarks, 640): what the worker adds per frame when an item asks for hand
 //     images (`needs.handImages`), on top of HandLandmarker itself (whose ms per frame are bench-trackers');
 //   - measureFinger: the cross-sections and edges on that crop;
+//   - webPosition: the webs beside the ring finger on that crop (the sections walked down the finger), which
+//     place the band with the default `fit.anchor: 'webs'` (this hand has no palm drawn: the walk goes on to
+//     the end of the fingers' capsules, more than a palm would let it);
 //   - the ring instance's update: placement, measurement, advice and matrices (three.js, no WebGL).
 // Median and p95 ms over N runs after a warm-up, and the measured breadth against the drawn one.
 // Download: gzip -9 of dist/ring.js and the chunks it imports that the plugin entry does not (run
@@ -85,6 +88,8 @@ const state = { time: 0, intrinsics: K, intrinsicsSource: 'explicit', scale: { s
 const placement = ringPlugin.placeRing(joints, 'Right', 'ring', 0.5);
 let m = null;
 const measureT = time(() => { m = ringPlugin.measureFinger(state, hand, placement, 'ring', 13, 14, 0.5); }, RUNS);
+let w = null;
+const websT = time(() => { w = ringPlugin.webPosition(state, hand, placement, 'ring', 3); }, RUNS);
 const product = ringPlugin.default.validate({ type: 'ring', id: 'bench', sizes: [5, 6, 7, 8, 9].map((s) => ({ id: `us-${s}`, size: s })) });
 const host = { signal: new AbortController().signal, resolveAsset: (u) => u, loadGltf: async () => { throw new Error('no glTF'); }, occluders: { head: { enabled: false }, hands: { enabled: false }, add() {}, remove() {} }, physics: async () => { throw new Error('no physics'); }, fixedStep: 1 / 60 };
 const instance = await ringPlugin.default.create(product, host);
@@ -95,6 +100,7 @@ const updateT = time(() => { update = instance.update({ ...state, time: state.ti
 console.log(`  ring per frame (Node, a 1280 x 720 frame, the hand ${crop.width} x ${crop.height} px at 1/${crop.scale}):`);
 console.log(`    worker: grayHandCrop at 640 px ${f(cropT.median)} / ${f(cropT.p95)} ms (median / p95), added to HandLandmarker's own time (bench-trackers)`);
 console.log(`    main thread: measureFinger ${f(measureT.median)} / ${f(measureT.p95)} ms; the ring's whole update (placement, measurement, advice, matrices) ${f(updateT.median)} / ${f(updateT.p95)} ms`);
+console.log(`    main thread: webPosition ${f(websT.median)} / ${f(websT.p95)} ms (${w ? `webs at ${[w.webs.left, w.webs.right].map((t) => (t === null ? '-' : t.toFixed(2))).join(' / ')} of MCP-PIP, band at ${w.position.toFixed(2)}` : 'no web found'}), part of the update`);
 console.log(`    breadth ${m ? `${m.breadth.toFixed(2)} mm on ${m.px.sections} sections against ${RING_MM} drawn (${(m.breadth - RING_MM >= 0 ? '+' : '') + (m.breadth - RING_MM).toFixed(2)} mm)` : 'NOT MEASURED'}; fit ${update?.fit ? `${update.fit.fit}, recommends ${update.fit.recommendedSize}` : 'none'}`);
 
 const own = ownChunksGzip('ring.js');

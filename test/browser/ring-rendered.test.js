@@ -13,6 +13,7 @@ import { unmirrorLabel } from '/src/tracking/hand-mirror.ts';
 import { worldPalmMm } from '/src/tracking/hand/world-size.ts';
 import { placeRing } from '/src/items/ring/placement.ts';
 import { measureFinger, ringAdvice } from '/src/items/ring/fit.ts';
+import { webPosition } from '/src/items/ring/webs.ts';
 import { validateRing } from '/src/items/ring/spec.ts';
 
 const K = { width: 1280, height: 720, fx: 1000, fy: 1000, cx: 639.5, cy: 359.5 };
@@ -66,23 +67,30 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       // As the card flow does: tracked under the prior, then under the factor that puts the knuckles on the card.
       const { hand: h, factor, prior } = trackUnderCard(hand, raw, truth, K);
       assert(h?.joints, `${pose.name}: a hand pose`);
-      const p = placeRing(h.joints, 'Right', 'ring', 0.5);
+      // Placed as the item places it (anchor 'webs'): against the webs found on the render's grey image, with
+      // MediaPipe's landmarks' 0.5 of MCP-PIP beside it (the spec's position, used while no web is found).
+      const data = new Uint8Array(K.width * K.height);
+      for (let i = 0; i < data.length; i++) data[i] = Math.round(0.299 * img.data[i * 4] + 0.587 * img.data[i * 4 + 1] + 0.114 * img.data[i * 4 + 2]);
+      const gray = { width: K.width, height: K.height, data };
+      const atLandmarks = placeRing(h.joints, 'Right', 'ring', 0.5);
+      const webs = webPosition({ intrinsics: K }, { ...h, image: gray }, atLandmarks, 'ring', product.band.width);
+      const position = webs?.position ?? 0.5;
+      const p = placeRing(h.joints, 'Right', 'ring', position);
       const tc = { x: truth[13].x + 0.5 * (truth[14].x - truth[13].x), y: truth[13].y + 0.5 * (truth[14].y - truth[13].y), z: truth[13].z + 0.5 * (truth[14].z - truth[13].z) };
       const tAxis = unit(sub(truth[14], truth[13]));
       const posErr = len(sub(p.centre, tc));
       // MediaPipe's own landmarks against the rig's joints in the image (the ring follows the landmarks).
       const proj = (q) => ({ x: (K.fx * q.x) / q.z + K.cx, y: (K.fy * q.y) / q.z + K.cy });
       const lmOff = (i) => { const t = proj(truth[i]); return +Math.hypot(h.landmarks[i].x - t.x, h.landmarks[i].y - t.y).toFixed(1); };
-      const imgErr = Math.hypot(K.fx * (p.centre.x / p.centre.z - tc.x / tc.z), K.fy * (p.centre.y / p.centre.z - tc.y / tc.z));
+      const imgErrOf = (q) => Math.hypot(K.fx * (q.centre.x / q.centre.z - tc.x / tc.z), K.fy * (q.centre.y / q.centre.z - tc.y / tc.z));
+      const imgErr = imgErrOf(p);
       const axisErr = (Math.acos(Math.min(1, dot({ x: p.pose.rotation[1], y: p.pose.rotation[4], z: p.pose.rotation[7] }, tAxis))) * 180) / Math.PI;
       // The top of the band against the rig's own back of the hand: the canonical frame's -Z (palm is +Z).
       const back = unit(sub(toCv(new THREE.Vector3(0, 0, -1).applyMatrix4(hand.object.matrixWorld)), toCv(new THREE.Vector3(0, 0, 0).applyMatrix4(hand.object.matrixWorld))));
       const topErr = (Math.acos(Math.min(1, dot({ x: p.pose.rotation[2], y: p.pose.rotation[5], z: p.pose.rotation[8] }, back))) * 180) / Math.PI;
       // Truth breadth: skinned vertices of the ring finger's proximal phalanx within 3 mm of the band's plane.
       const { breadth: trueBreadth, vertices: n } = fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', tc, tAxis);
-      const data = new Uint8Array(K.width * K.height);
-      for (let i = 0; i < data.length; i++) data[i] = Math.round(0.299 * img.data[i * 4] + 0.587 * img.data[i * 4 + 1] + 0.114 * img.data[i * 4 + 2]);
-      const m = measureFinger({ intrinsics: K, segmentation: null, imageSize: { width: K.width, height: K.height } }, { ...h, image: { width: K.width, height: K.height, data } }, p, 'ring', 13, 14, 0.5);
+      const m = measureFinger({ intrinsics: K, segmentation: null, imageSize: { width: K.width, height: K.height } }, { ...h, image: gray }, p, 'ring', 13, 14, 0.5);
       const trueUs = (trueBreadth - 11.63) / 0.8128;
       // The mesh's breadth where the SDK's sections actually lie (MediaPipe's landmarks are not the rig's
       // joints, so its 0.45-0.7 of MCP-PIP is elsewhere on the rig's phalanx): each kept section's midpoint
@@ -106,7 +114,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       const advice = m ? ringAdvice(m, product.sizes[3], product.sizes, 'us', 1) : null;
       rows.push({ pose: pose.name, websT: byWebs ? +byWebs.t.toFixed(3) : null, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), rigPalmMm: +a.toFixed(1), worldPalmMm: +b.toFixed(1), worldSizeCorrection: h.scale.worldSizeCorrection ?? 1,
         // Under the average-hand prior alone (no card): the band's depth error.
-        priorDepthErrMm: +(placeRing(prior.joints, 'Right', 'ring', 0.5).centre.z - tc.z).toFixed(1), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
+        priorDepthErrMm: +(placeRing(prior.joints, 'Right', 'ring', 0.5).centre.z - tc.z).toFixed(1), anchor: webs ? 'webs' : 'landmarks', position: +position.toFixed(3), landmarksPosErrMm: +len(sub(atLandmarks.centre, tc)).toFixed(2), landmarksImgErrPx: +imgErrOf(atLandmarks).toFixed(1), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
         trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, truthAtSectionsPx: atSectionsPx === null ? null : +atSectionsPx.toFixed(1), edgeErrPct: atSectionsPx === null ? null : +((m.px.breadthPx / atSectionsPx - 1) * 100).toFixed(1), depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
     }
     console.log(JSON.stringify(rows, null, 1));
@@ -116,7 +124,10 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       assert(row.facing === (row.pose.startsWith('palm') ? 'palm' : 'back'), `${row.pose}: facing ${row.facing}`);
       // The truth (0.5 of the rig's MCP-PIP) is where the labels' rule puts a ring on this hand, within 0.1 (4 mm).
       assert(row.websT !== null && Math.abs(row.websT - 0.5) <= 0.1, `${row.pose}: the band below the webs at ${row.websT} of MCP-PIP`);
-      assert(row.imgErrPx <= row.breadthPx, `${row.pose}: the band ${row.imgErrPx} px from the true ring position in the image (finger ${row.breadthPx} px across)`);
+      // The webs place the band within a third of a finger breadth of the truth in the image on every pose
+      // (2.7-10.6 px, finger 34-40 px; MediaPipe's landmarks' 0.5 put it 6.8-26.9 px off).
+      assert(row.anchor === 'webs', `${row.pose}: the webs are found`);
+      assert(row.imgErrPx <= 0.35 * row.breadthPx, `${row.pose}: the band ${row.imgErrPx} px from the true ring position in the image (finger ${row.breadthPx} px across)`);
       assert(row.axisDeg <= 20, `${row.pose}: axis ${row.axisDeg} deg off`);
       assert(row.topDeg <= 30, `${row.pose}: the top ${row.topDeg} deg from the back of the hand`);
       assert(row.edgeErrPct !== null && Math.abs(row.edgeErrPct) <= 6, `${row.pose}: the edges read ${row.measuredPx} px where the mesh is ${row.truthAtSectionsPx} px across (${row.edgeErrPct} %)`);

@@ -6,7 +6,7 @@ import { writeFile } from '@web/test-runner-commands';
 import * as THREE from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import '/dist/define.js';
-import { hiddenByCurl, measureBreadth, measureFinger, placeRing } from '/dist/ring.js';
+import { hiddenByCurl, measureBreadth, measureFinger, placeRing, webPosition } from '/dist/ring.js';
 import { waitForEvent } from './helpers/events.js';
 import { assert } from './helpers/assert.js';
 import { loadImage } from './helpers/images.js';
@@ -126,8 +126,13 @@ describe('ring on real photos', function () {
       for (const label of LABELS.filter((l) => l.photo === photo)) {
         const hand = handFor(state, label);
         assert(hand, `a hand near the label on ${photo}`);
-        const p = placeRing(hand.joints, hand.handedness, 'ring', (viewer.product?.fit?.position ?? 0.5));
+        // Placed as the item places it (anchor 'webs', the default): against the webs found on the frame's
+        // hand image, the spec's position where none is found; the landmarks' 0.5 beside it for comparison.
+        const atLandmarks = placeRing(hand.joints, hand.handedness, 'ring', 0.5);
+        const webs = webPosition(state, hand, atLandmarks, 'ring', SPEC.band.width);
+        const p = webs ? placeRing(hand.joints, hand.handedness, 'ring', webs.position) : atLandmarks;
         const c = project(K, p.centre);
+        const cl = project(K, atLandmarks.centre);
         const tip = project(K, { x: p.centre.x + p.pose.rotation[1] * 10, y: p.centre.y + p.pose.rotation[4] * 10, z: p.centre.z + p.pose.rotation[7] * 10 });
         const err = Math.hypot(c.x - label.centre[0], c.y - label.centre[1]);
         const axis = { x: tip.x - c.x, y: tip.y - c.y };
@@ -136,11 +141,14 @@ describe('ring on real photos', function () {
         // worker's grey crop, up to 640 px) and, for comparison, from the photo's own full grey image,
         // against the label.
         assert(hand.image && hand.image.width > 0, `${photo}: the frame carries the hand's image`);
+        // The breadth is read where the item reads it: at the spec's position of MCP-PIP (0.5), not at the webs.
         const fromViewer = measureFinger(state, hand, p, 'ring', 13, 14, 0.5);
         const fromPhoto = measureFinger({ ...state, segmentation: null }, { ...hand, image: grey }, p, 'ring', 13, 14, 0.5);
         const rawPhoto = measureBreadth(grey, hand.landmarks[13], hand.landmarks[14], { expectedHalfPx: label.breadthPx / 2, from: 0.45, to: 0.7 });
         results.push({
           photo, which: label.which ?? '', hand: hand.handedness, facing: p.facing, faceOn: +p.faceOn.toFixed(2), errPx: +err.toFixed(1), errBreadths: +(err / label.breadthPx).toFixed(2), axisDeg: +axisErr.toFixed(1),
+          anchor: webs ? 'webs' : 'landmarks', position: +(webs?.position ?? 0.5).toFixed(3), webs: webs ? [webs.webs.left, webs.webs.right].map((t) => (t === null ? null : +t.toFixed(3))) : null,
+          landmarksErrPx: +Math.hypot(cl.x - label.centre[0], cl.y - label.centre[1]).toFixed(1),
           handImage: `${hand.image.width}x${hand.image.height} at 1/${hand.image.scale}`, source: fromViewer?.image ?? null,
           viewerBreadthPx: fromViewer ? +fromViewer.px.breadthPx.toFixed(1) : null, viewerBreadthMm: fromViewer ? +fromViewer.breadth.toFixed(2) : null,
           photoBreadthPx: fromPhoto ? +fromPhoto.px.breadthPx.toFixed(1) : rawPhoto ? +rawPhoto.breadthPx.toFixed(1) : null, photoBreadthMm: fromPhoto ? +fromPhoto.breadth.toFixed(2) : null,

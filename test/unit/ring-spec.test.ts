@@ -34,6 +34,7 @@ describe('validateRing', () => {
     expect(p.sizes[1]!.innerDiameter).toBeCloseTo(18.9452, 4);
     expect(p.sizes[0]!.label).toBe('US 6');
     expect(p.fit.position).toBe(0.5);
+    expect(p.fit.anchor).toBe('webs');
   });
   it('reads the other systems', () => {
     expect(validateRing(spec({ sizeSystem: 'eu', sizes: [{ id: '52', size: 52 }] })).sizes[0]!.innerDiameter).toBeCloseTo(52 / Math.PI, 9);
@@ -59,6 +60,7 @@ describe('validateRing', () => {
     expectInvalid(spec({ finger: 'pinky' }), 'finger');
     expectInvalid(spec({ hand: 'both' }), 'hand');
     expectInvalid(spec({ fit: { position: 0.95 } }), 'fit.position');
+    expectInvalid(spec({ fit: { anchor: 'knuckle' } }), 'fit.anchor');
   });
   it('a glTF declares its units and inner diameter; one that is not a ring size in those units is rejected', () => {
     const p = ring.validate(spec({ model: { url: 'ring.glb', units: 'm', innerDiameter: 0.0165 } }));
@@ -71,9 +73,11 @@ describe('validateRing', () => {
     validateRing(spec({ band: { thicknes: 2 } }), (w) => warnings.push(w));
     expect(warnings.map((w) => [w.path, w.suggestion])).toEqual([['band.thicknes', 'thickness']]);
   });
-  it('needs one hand (two when the spec names one) and the mask to measure', () => {
+  it('needs one hand (two when the spec names one) and the hand images to measure or to find the webs', () => {
     expect(ring.needs(validateRing(spec()))).toEqual({ hands: 1, handImages: true });
-    expect(ring.needs(validateRing(spec({ hand: 'left', measure: 'off' })))).toEqual({ hands: 2 });
+    // The webs place the band (fit.anchor 'webs', the default) from the hand's image even without measuring.
+    expect(ring.needs(validateRing(spec({ hand: 'left', measure: 'off' })))).toEqual({ hands: 2, handImages: true });
+    expect(ring.needs(validateRing(spec({ hand: 'left', measure: 'off', fit: { anchor: 'landmarks' } })))).toEqual({ hands: 2 });
   });
   it('is a built-in type', async () => {
     const plugin = await loadItemPlugin('ring');

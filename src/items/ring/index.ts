@@ -6,13 +6,14 @@
 import { Group, Matrix4 } from 'three';
 import {
   disposeTree, holdModel, TryOnError, poseToMatrix,
-  type FitReport, type FrameState, type ItemHost, type ItemInstance, type ItemPlugin, type ItemUpdate, type SizeOption,
+  type FitReport, type FrameState, type HandState, type ItemHost, type ItemInstance, type ItemPlugin, type ItemUpdate, type SizeOption,
 } from '../../plugin.js';
 import { buildFingerOccluder, buildRing } from './geometry.js';
 import { measureFinger, ringAdvice, type FingerMeasure } from './fit.js';
 import { PROXIMAL_PHALANX, hiddenByCurl, pickHand, placeRing } from './placement.js';
 import { SYSTEM_INFO } from './sizes.js';
 import { validateRing, type RingProduct, type RingSize } from './spec.js';
+import { webPosition, type FingerWebs } from './webs.js';
 
 export type { RingProduct, RingSize, RingBand, RingStone, RingModel, RingFit, RingFinger, RingHand, BandProfile } from './spec.js';
 export { validateRing, MIN_BAND_THICKNESS_MM } from './spec.js';
@@ -24,6 +25,8 @@ export type { BreadthMeasure, BreadthOptions } from './measure.js';
 export { measureFinger, measureImage, ringAdvice, AVERAGE_FINGER_BREADTH_MM, MIN_FACE_ON } from './fit.js';
 export type { FingerMeasure, RingFitAdvice, RingMeasureSource } from './fit.js';
 export { bandProfile, buildRing, buildFingerOccluder } from './geometry.js';
+export { findWebs, webPosition, WEB_POSITION_RANGE } from './webs.js';
+export type { FingerWebs } from './webs.js';
 
 /**
  * The ring's fit measures (`tryon-fit` detail `measures`), mm: the finger's breadth at the ring position,
@@ -32,6 +35,8 @@ export { bandProfile, buildRing, buildFingerOccluder } from './geometry.js';
 export type RingMeasure = 'fingerBreadth' | 'fittingDiameter' | 'sizeDiameter' | 'sizeMinusFinger';
 
 const UNIT_MM = { m: 1000, cm: 10, mm: 1, in: 25.4 } as const;
+/** Share of each frame's web position taken into the band's place (an exponential filter). */
+const WEB_SMOOTHING = 0.35;
 const FINGER_NAMES = { thumb: 'thumb', index: 'index finger', middle: 'middle finger', ring: 'ring finger', little: 'little finger' } as const;
 
 class RingInstance implements ItemInstance {
@@ -42,6 +47,8 @@ class RingInstance implements ItemInstance {
   private readonly occluder = buildFingerOccluder();
   /** The last finger measurement (the occluder's radius follows it). */
   private measured: FingerMeasure | null = null;
+  /** The band's place by the webs (smoothed), while the hand stays tracked. */
+  private byWebs: { position: number; webs: FingerWebs } | null = null;
   private readonly s = new Matrix4();
 
   constructor(private readonly product: RingProduct, private readonly host: ItemHost) {
@@ -80,16 +87,21 @@ class RingInstance implements ItemInstance {
     if (!hand || !hand.joints || !this.ring) {
       this.occluder.visible = false;
       this.measured = null;
+      this.byWebs = null;
       return { matrix: null };
     }
     const [iMcp, iPip] = PROXIMAL_PHALANX[this.product.finger];
-    const placement = placeRing(hand.joints, hand.handedness, this.product.finger, this.product.fit.position);
+    const position = this.positionOn(frame, hand);
+    const placement = placeRing(hand.joints, hand.handedness, this.product.finger, position);
     if (hiddenByCurl(placement)) {
       // A fist towards the camera: the finger's own middle and end cover its base (the last measurement stays).
       this.occluder.visible = false;
       return { matrix: null };
     }
     const matrix = poseToMatrix(placement.pose);
+    // The breadth is read where the landmarks' `position` puts it (0.45-0.7 of MCP-PIP by default), wherever
+    // the webs put the band: sections started at a band against the webs read the finger's edge fading into
+    // them (9 % narrow on a rendered palm tilted 25 degrees, 7-13 % off on the backs; docs/items/ring.md).
     const measure = this.product.measure === 'auto' ? measureFinger(frame, hand, placement, this.product.finger, iMcp, iPip, this.product.fit.position) : null;
     if (measure) this.measured = measure;
     // The finger under the band: the measured breadth's radius, never wider than the band's inside (a ring
@@ -97,7 +109,7 @@ class RingInstance implements ItemInstance {
     const inner = this.size.innerDiameter / 2;
     const radius = this.measured ? Math.min(this.measured.breadth / 2, inner - 0.1) : inner - 0.1;
     const L = placement.phalanxLength;
-    this.s.makeScale(radius, L, radius).setPosition(0, (0.5 - this.product.fit.position) * L, 0);
+    this.s.makeScale(radius, L, radius).setPosition(0, (0.5 - position) * L, 0);
     this.occluder.matrix.multiplyMatrices(matrix, this.s);
     this.occluder.matrixWorldNeedsUpdate = true;
     this.occluder.visible = true;
@@ -115,6 +127,28 @@ class RingInstance implements ItemInstance {
       update.fit = report;
     }
     return update;
+  }
+
+  /**
+   * Where the band goes along the finger (fraction of MCP-PIP): with `anchor: 'webs'`, against the webs
+   * found on this frame's hand image, smoothed over frames (the webs' edges move by a pixel or two from frame
+   * to frame); the last such place while none is found; the spec's `position` until one is.
+   */
+  private positionOn(frame: FrameState, hand: HandState): number {
+    const fallback = this.product.fit.position;
+    if (this.product.fit.anchor !== 'webs') return fallback;
+    const first = placeRing(hand.joints!, hand.handedness, this.product.finger, this.byWebs?.position ?? fallback);
+    const found = webPosition(frame, hand, first, this.product.finger, this.product.band.width);
+    if (found) {
+      const previous = this.byWebs?.position;
+      this.byWebs = { position: previous === undefined ? found.position : previous + WEB_SMOOTHING * (found.position - previous), webs: found.webs };
+    }
+    return this.byWebs?.position ?? fallback;
+  }
+
+  /** Where the band sits along the finger now and why (`webs`: found on the image; `landmarks`: the spec's `position`), for scripts and tests. */
+  get ringPosition(): { position: number; anchor: 'webs' | 'landmarks'; webs: FingerWebs | null } {
+    return this.byWebs ? { position: this.byWebs.position, anchor: 'webs', webs: this.byWebs.webs } : { position: this.product.fit.position, anchor: 'landmarks', webs: null };
   }
 
   /** The last finger measurement (px and mm), for scripts and tests. */
@@ -145,7 +179,8 @@ const ring: ItemPlugin<RingProduct> = {
   // Both hands are tracked when the spec names one, so that the named hand is found with the other in view.
   // The finger is measured on the hand's own grey image (edges of skin against what lies beyond), not on
   // the person mask, whose 256-512 px cells are coarser than a finger's edge (docs/items/ring.md).
-  needs: (product) => ({ hands: product.hand === 'any' ? 1 : 2, ...(product.measure === 'auto' ? { handImages: true } : {}) }),
+  // The hand's grey image serves the finger's breadth and the webs that place the band.
+  needs: (product) => ({ hands: product.hand === 'any' ? 1 : 2, ...(product.measure === 'auto' || product.fit.anchor === 'webs' ? { handImages: true } : {}) }),
   sizes(product): SizeOption[] {
     const label = SYSTEM_INFO[product.sizeSystem].label;
     return product.sizes.map((s) => ({ id: s.id, label: s.label, description: `${label} ${String(s.size)} · ${s.innerDiameter.toFixed(2)} mm inside` }));

@@ -76,21 +76,34 @@ const median = (v: number[]): number => {
   return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
 };
 
+/** One cross-section: the signed offsets of the finger's two edges from the centre line (source px) and their gradients. */
+export interface Section {
+  /** The section's centre on the MCP-PIP line (source px). */
+  centre: Vec2;
+  /** Edge offsets along `across` (left negative), null where that side has no clear edge. */
+  left: number | null;
+  right: number | null;
+  /** The edges' gradient magnitudes, grey levels per source px (0 where none). */
+  leftGradient: number;
+  rightGradient: number;
+}
+
 /**
- * Measures the breadth of the finger whose proximal phalanx runs from `mcp` to `pip` (source px). Returns
- * null when fewer than 5 sections give two clear edges (the finger is off the image, blurred, or merged
- * with its neighbours).
+ * The cross-section reader behind `measureBreadth` (see the module comment), for sections at any fraction
+ * t of the way from `mcp` to `pip` (t < 0 lies proximal of the MCP landmark, towards the palm), sampled every
+ * `sampleStep` source px across (0.25 for the breadth's sub-pixel edges). Null when the phalanx or the
+ * expected breadth is too small to read.
  */
-export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthOptions): BreadthMeasure | null {
+export function sectionReader(
+  img: GrayImage, mcp: Vec2, pip: Vec2, o: Omit<BreadthOptions, 'from' | 'to' | 'sections'>, sampleStep = 0.25,
+): { across: Vec2; along: Vec2; lengthPx: number; pixelPitch: number; at(t: number): Section | null } | null {
   const S = sampler(img);
   const len = Math.hypot(pip.x - mcp.x, pip.y - mcp.y);
   if (!(len > 4) || !(o.expectedHalfPx > 2)) return null;
   const u = { x: (pip.x - mcp.x) / len, y: (pip.y - mcp.y) / len };
   const n = { x: -u.y, y: u.x };
-  const count = o.sections ?? 17;
-  const from = o.from ?? 0.2, to = o.to ?? 0.5;
   const minGrad = o.minGradient ?? 2;
-  const step = 0.25;
+  const step = sampleStep;
   const reach = 1.7 * o.expectedHalfPx;
   const m = Math.ceil(reach / step);
   const N = 2 * m + 1;
@@ -111,8 +124,6 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
     const den = a - 2 * b + cc;
     return den < 0 ? Math.max(-0.5, Math.min(0.5, (0.5 * (a - cc)) / den)) : 0;
   };
-  const widths: number[] = [];
-  const edges: { left: Vec2; right: Vec2 }[] = [];
   // How far a side's search may reach from the section's centre c (in samples): just past halfway to the
   // nearest neighbouring centre line the section's line crosses on that side (a twentieth of a half-breadth
   // past: fingers that touch meet within about that of halfway, and a neighbour 4 px away begins beyond it).
@@ -130,21 +141,18 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
     }
     return Math.max(d, 0.5 * o.expectedHalfPx) / step;
   };
-  for (let s = 0; s < count; s++) {
-    const t = count === 1 ? (from + to) / 2 : from + ((to - from) * s) / (count - 1);
+  const at = (t: number): Section | null => {
     const c = { x: mcp.x + u.x * len * t, y: mcp.y + u.y * len * t };
-    let ok = true;
-    for (let k = 0; k < N && ok; k++) {
+    for (let k = 0; k < N; k++) {
       const d = (k - m) * step;
       let sum = 0;
       for (const off of [-0.75, 0, 0.75]) {
         const val = S.at(c.x + n.x * d + u.x * off, c.y + n.y * d + u.y * off);
-        if (Number.isNaN(val)) { ok = false; break; }
+        if (Number.isNaN(val)) return null;
         sum += val;
       }
       raw[k] = sum / 3;
     }
-    if (!ok) continue;
     for (let k = 0; k < N; k++) {
       let acc = 0, w = 0;
       for (let j = -kr; j <= kr; j++) {
@@ -156,7 +164,7 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
       prof[k] = acc / (w || ksum);
     }
     for (let k = 1; k < N - 1; k++) grad[k] = (prof[k + 1]! - prof[k - 1]!) / (2 * step);
-    const edge = (dir: 1 | -1, limit: number): number | null => {
+    const edge = (dir: 1 | -1, limit: number): { at: number; gradient: number } | null => {
       // Fingers that touch meet at a dark crease: a darkening and a brightening, both strong, close together.
       // The strongest of the two is either flank; the contact line is the crease's darkest point. The far
       // flank may lie a little past the limit (the contact line is at about the limit).
@@ -183,12 +191,34 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
         const [k1, k2] = darkens ? [bestK, other] : [other, bestK];
         let km = k1;
         for (let k = k1; k !== k2; k += dir) if (prof[k]! < prof[km]!) km = k;
-        if (km !== k1) return (km + parabola((k) => -prof[k]!, km) - m) * step;
+        if (km !== k1) return { at: (km + parabola((k) => -prof[k]!, km) - m) * step, gradient: best };
       }
-      return (bestK + parabola((k) => Math.abs(grad[k]!), bestK) - m) * step;
+      return { at: (bestK + parabola((k) => Math.abs(grad[k]!), bestK) - m) * step, gradient: best };
     };
     const r = edge(1, sideLimit(c, 1)), l = edge(-1, sideLimit(c, -1));
-    if (r === null || l === null) continue;
+    return { centre: c, left: l?.at ?? null, right: r?.at ?? null, leftGradient: l?.gradient ?? 0, rightGradient: r?.gradient ?? 0 };
+  };
+  return { across: n, along: u, lengthPx: len, pixelPitch: S.pitch, at };
+}
+
+/**
+ * Measures the breadth of the finger whose proximal phalanx runs from `mcp` to `pip` (source px). Returns
+ * null when fewer than 5 sections give two clear edges (the finger is off the image, blurred, or merged
+ * with its neighbours).
+ */
+export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthOptions): BreadthMeasure | null {
+  const reader = sectionReader(img, mcp, pip, o);
+  if (!reader) return null;
+  const n = reader.across;
+  const count = o.sections ?? 17;
+  const from = o.from ?? 0.2, to = o.to ?? 0.5;
+  const widths: number[] = [];
+  const edges: { left: Vec2; right: Vec2 }[] = [];
+  for (let s = 0; s < count; s++) {
+    const t = count === 1 ? (from + to) / 2 : from + ((to - from) * s) / (count - 1);
+    const sec = reader.at(t);
+    if (!sec || sec.left === null || sec.right === null) continue;
+    const { centre: c, left: l, right: r } = sec;
     widths.push(r - l);
     edges.push({ left: { x: c.x + n.x * l, y: c.y + n.y * l }, right: { x: c.x + n.x * r, y: c.y + n.y * r } });
   }
@@ -199,7 +229,7 @@ export function measureBreadth(img: GrayImage, mcp: Vec2, pip: Vec2, o: BreadthO
   const ws = keep.map((k) => k.w);
   const med = median(ws);
   const spread = 1.4826 * median(ws.map((w) => Math.abs(w - med)));
-  return { breadthPx: med, spreadPx: spread, sections: ws.length, across: n, edges: keep.map((k) => edges[k.i]!), pixelPitch: S.pitch };
+  return { breadthPx: med, spreadPx: spread, sections: ws.length, across: n, edges: keep.map((k) => edges[k.i]!), pixelPitch: reader.pixelPitch };
 }
 
 /**

@@ -60,11 +60,17 @@ export interface RingModel {
 
 export interface RingFit {
   /**
-   * Where along the proximal phalanx the band's centre sits, from the MCP (0) to the PIP (1) landmark.
-   * Default 0.5: the base of the finger as a ring is worn, just distal of the finger webs, which lie at
-   * about the middle of the proximal phalanx (MediaPipe's MCP landmark is the joint's centre, deep in the
-   * knuckle). The paper's "MCP end" at 0.3-0.4 sat 0.35-0.42 finger breadths short of hand-labelled
-   * ring positions on three photos (docs/items/ring.md).
+   * What places the band along the finger. 'webs' (default): against the interdigital webs found on the
+   * hand's image (the base of the finger as a ring is worn; `position` while none is found). 'landmarks':
+   * at `position` of the MCP-PIP landmark line always (docs/items/ring.md, "Placement").
+   */
+  anchor: 'webs' | 'landmarks';
+  /**
+   * Where along the proximal phalanx the band's centre sits, from the MCP (0) to the PIP (1) landmark, with
+   * `anchor: 'landmarks'` or while no web is found. Default 0.5: just distal of the finger webs on the
+   * labelled photos, which lie at about the middle of the proximal phalanx there (MediaPipe's MCP landmark is
+   * the joint's centre, deep in the knuckle). The paper's "MCP end" at 0.3-0.4 sat 0.35-0.42 finger breadths
+   * short of hand-labelled ring positions on three photos (docs/items/ring.md).
    */
   position: number;
   /**
@@ -140,6 +146,7 @@ function parseRing(spec: unknown): RingProduct {
   }
   const fitJson: Json = root.fit === undefined ? {} : object(root.fit, 'fit');
   const fit: RingFit = {
+    anchor: oneOf(fitJson, 'anchor', 'fit', ['webs', 'landmarks'] as const, 'webs'),
     position: numberInRange(fitJson, 'position', 'fit', 0, 0.8, 0.5),
     diameterPerBreadth: numberInRange(fitJson, 'diameterPerBreadth', 'fit', 0.8, 1.2, 1),
   };
