@@ -616,6 +616,8 @@ function scoreSideLines(gs: readonly Gray[], p: Vec2, q: Vec2, n: Vec2, range: n
     let best = { a: h.angle, o: h.offset, v: edgeScore(g, h.angle, h.offset) };
     for (let da = -ANGLE_STEP; da <= ANGLE_STEP + 1e-9; da += 0.25) {
       for (let doff = -1; doff <= 1 + 1e-9; doff += 0.25) {
+        // The start is scored above (the steps are exact binary fractions, so it comes up as 0, 0).
+        if (da === 0 && doff === 0) continue;
         const a = h.angle + (da * Math.PI) / 180;
         const o = h.offset + doff;
         const v = edgeScore(g, a, o);
