@@ -797,13 +797,11 @@ export function cardBeyondSide(rgb: readonly Gray[], quad: readonly Vec2[]): num
 
 /** `quad` (corners in order) with side i (corner i to i + 1) moved `delta` px along its outward normal; null when sides do not meet. */
 export function moveSide(quad: CardQuad, i: number, delta: number): CardQuad | null {
-  const lineOf = (a: Vec2, b: Vec2): Line => {
-    const l = Math.hypot(b.x - a.x, b.y - a.y) || 1;
-    return { px: a.x, py: a.y, dx: (b.x - a.x) / l, dy: (b.y - a.y) / l };
-  };
-  const lines = [0, 1, 2, 3].map((k) => lineOf(quad[k]!, quad[(k + 1) % 4]!));
-  const { nx, ny } = sideFrame(quad, i);
-  lines[i] = { ...lines[i]!, px: lines[i]!.px + nx * delta, py: lines[i]!.py + ny * delta };
+  const lines: Line[] = [0, 1, 2, 3].map((k) => {
+    const { a, ux, uy, nx, ny } = sideFrame(quad, k);
+    const d = k === i ? delta : 0;
+    return { px: a.x + nx * d, py: a.y + ny * d, dx: ux, dy: uy };
+  });
   const pts: Vec2[] = [];
   for (let k = 0; k < 4; k++) {
     const x = intersect(lines[(k + 3) % 4]!, lines[k]!);

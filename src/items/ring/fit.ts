@@ -2,7 +2,7 @@
  * The ring's fit: the finger's breadth at the ring position in mm, its source and expected error, and the
  * recommended size in the product's size system. Pure (Node-tested).
  */
-import { projectPoint, type FitVerdict, type FrameState, type GrayImage, type HandState, type Intrinsics } from '../../plugin.js';
+import { projectPoint, type FitVerdict, type FrameState, type GrayImage, type HandState, type Intrinsics, type Vec2 } from '../../plugin.js';
 import { measureBreadth, pxToMm, type BreadthMeasure } from './measure.js';
 import { PROXIMAL_PHALANX, type RingPlacement } from './placement.js';
 import { SYSTEM_INFO, nearestSizeLabel, type RingSizeSystem } from './sizes.js';
@@ -51,6 +51,23 @@ export function measureImage(frame: FrameState, hand: HandState): { image: GrayI
 }
 
 /**
+ * How the finger's sections search, at the ring's depth: the px per mm there, the expected half-breadth (an
+ * average finger of that kind times the hand's scale) and the neighbouring fingers' centre lines, where each
+ * side's search ends. Shared by the breadth and the webs.
+ */
+export function fingerSearch(K: Intrinsics, hand: HandState, placement: RingPlacement, finger: RingFinger): { pxPerMm: number; expectedHalfPx: number; neighbours: (readonly [Vec2, Vec2])[] } {
+  const c = projectPoint(K, placement.centre);
+  const c2 = projectPoint(K, { x: placement.centre.x + 1, y: placement.centre.y, z: placement.centre.z });
+  const pxPerMm = Math.hypot(c2.x - c.x, c2.y - c.y);
+  const lm = hand.landmarks;
+  return {
+    pxPerMm,
+    expectedHalfPx: (AVERAGE_FINGER_BREADTH_MM[finger] * hand.scale.factor * pxPerMm) / 2,
+    neighbours: neighbourFingers(finger).map(([a, b]) => [lm[a]!, lm[b]!] as const),
+  };
+}
+
+/**
  * Measures the finger the ring is on, on sections from `position` - 0.05 to + 0.2 of the phalanx. Null when the hand is edge-on, no image is available or the edges are unclear. */
 export function measureFinger(
   frame: { intrinsics: Intrinsics; segmentation: FrameState['segmentation']; imageSize: FrameState['imageSize'] },
@@ -66,14 +83,11 @@ export function measureFinger(
   if (!src) return null;
   const K = frame.intrinsics;
   const depth = placement.centre.z;
-  const c = projectPoint(K, placement.centre);
-  const c2 = projectPoint(K, { x: placement.centre.x + 1, y: placement.centre.y, z: placement.centre.z });
-  const pxPerMm = Math.hypot(c2.x - c.x, c2.y - c.y);
-  const expectedHalfPx = (AVERAGE_FINGER_BREADTH_MM[finger] * hand.scale.factor * pxPerMm) / 2;
   const lm = hand.landmarks;
+  const { expectedHalfPx, neighbours } = fingerSearch(K, hand, placement, finger);
   const px = measureBreadth(src.image, lm[iMcp]!, lm[iPip]!, {
     expectedHalfPx,
-    neighbours: neighbourFingers(finger).map(([a, b]) => [lm[a]!, lm[b]!] as const),
+    neighbours,
     // From just before the band to a little past it: where the ring sits, clear of the webs and knuckle.
     from: Math.max(0.05, position - 0.05),
     to: Math.min(0.9, position + 0.2),

@@ -96,7 +96,7 @@ export interface Section {
  */
 export function sectionReader(
   img: GrayImage, mcp: Vec2, pip: Vec2, o: Omit<BreadthOptions, 'from' | 'to' | 'sections'>, sampleStep = 0.25,
-): { across: Vec2; along: Vec2; lengthPx: number; pixelPitch: number; at(t: number): Section | null } | null {
+): { across: Vec2; lengthPx: number; pixelPitch: number; at(t: number): Section | null } | null {
   const S = sampler(img);
   const len = Math.hypot(pip.x - mcp.x, pip.y - mcp.y);
   if (!(len > 4) || !(o.expectedHalfPx > 2)) return null;
@@ -198,7 +198,7 @@ export function sectionReader(
     const r = edge(1, sideLimit(c, 1)), l = edge(-1, sideLimit(c, -1));
     return { centre: c, left: l?.at ?? null, right: r?.at ?? null, leftGradient: l?.gradient ?? 0, rightGradient: r?.gradient ?? 0 };
   };
-  return { across: n, along: u, lengthPx: len, pixelPitch: S.pitch, at };
+  return { across: n, lengthPx: len, pixelPitch: S.pitch, at };
 }
 
 /**

@@ -15,8 +15,8 @@
  * reference offset). The band rests against the more distal of the two webs; where only one side's edge is
  * clear (`CLEAR_EDGE`: a silhouette, not a touching finger's faint line), that side's.
  */
-import { projectPoint, type GrayImage, type HandState, type Intrinsics, type Vec2 } from '../../plugin.js';
-import { AVERAGE_FINGER_BREADTH_MM, MIN_FACE_ON, neighbourFingers } from './fit.js';
+import type { GrayImage, HandState, Intrinsics, Vec2 } from '../../plugin.js';
+import { MIN_FACE_ON, fingerSearch } from './fit.js';
 import { sectionReader, type BreadthOptions, type Section } from './measure.js';
 import { PROXIMAL_PHALANX, type RingPlacement } from './placement.js';
 import type { RingFinger } from './spec.js';
@@ -130,15 +130,8 @@ export function webPosition(
 ): { position: number; webs: FingerWebs } | null {
   if (!hand.image || placement.faceOn < MIN_FACE_ON) return null;
   const [iMcp, iPip] = PROXIMAL_PHALANX[finger];
-  const K = frame.intrinsics;
-  const c = projectPoint(K, placement.centre);
-  const c2 = projectPoint(K, { x: placement.centre.x + 1, y: placement.centre.y, z: placement.centre.z });
-  const pxPerMm = Math.hypot(c2.x - c.x, c2.y - c.y);
-  const lm = hand.landmarks;
-  const webs = findWebs(hand.image, lm[iMcp]!, lm[iPip]!, {
-    expectedHalfPx: (AVERAGE_FINGER_BREADTH_MM[finger] * hand.scale.factor * pxPerMm) / 2,
-    neighbours: neighbourFingers(finger).map(([a, b]) => [lm[a]!, lm[b]!] as const),
-  });
+  const { pxPerMm, expectedHalfPx, neighbours } = fingerSearch(frame.intrinsics, hand, placement, finger);
+  const webs = findWebs(hand.image, hand.landmarks[iMcp]!, hand.landmarks[iPip]!, { expectedHalfPx, neighbours });
   if (!webs) return null;
   const position = webs.t + (bandWidthMm / 2) * pxPerMm / webs.lengthPx;
   return { position: Math.min(WEB_POSITION_RANGE[1], Math.max(WEB_POSITION_RANGE[0], position)), webs };
