@@ -553,17 +553,22 @@ export interface EyePixels {
 
 /**
  * Rec. 601 grey and saturation ((max - min) / max, 0-255) of an RGBA block (`rgba` is `stride` pixels wide;
- * the block starts at (bx, by) in it).
+ * the block starts at (bx, by) in it). With a `gain` (the light normalisation's, read from the frame before
+ * it), the grey is the raw grey times the gain, not clamped: the same grey levels the trackers see, without
+ * the normalisation's clipping. Clipping flattens the sclera's side of the limbus step and moves the fitted
+ * edge inwards by an amount that depends on the gain, and the gain on the frame's mean, so one dim clip
+ * read its iris 1.5-2.7 % smaller at 1280x720 than at a 640x480 crop of it (docs/scale.md).
  */
-export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number): { grey: Uint8Array; saturation: Uint8Array } {
-  const grey = new Uint8Array(width * height);
+export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number, gain = 1): { grey: Uint8Array | Float32Array; saturation: Uint8Array } {
+  const grey = gain === 1 ? new Uint8Array(width * height) : new Float32Array(width * height);
   const saturation = new Uint8Array(width * height);
   for (let y = 0; y < height; y++) {
     let o = ((by + y) * stride + bx) * 4;
     for (let x = 0; x < width; x++, o += 4) {
       const r = rgba[o]!, g = rgba[o + 1]!, b = rgba[o + 2]!;
       const max = Math.max(r, g, b), min = Math.min(r, g, b);
-      grey[y * width + x] = Math.round(0.299 * r + 0.587 * g + 0.114 * b);
+      const luma = 0.299 * r + 0.587 * g + 0.114 * b;
+      grey[y * width + x] = gain === 1 ? Math.round(luma) : luma * gain;
       saturation[y * width + x] = max > 0 ? Math.round((255 * (max - min)) / max) : 0;
     }
   }

@@ -247,16 +247,15 @@ describe('fit advice (real footage and photos, real MediaPipe)', function () {
           assert(perScale < 0.015, `${f.name}: the width per unit of face scale differs by ${(perScale * 100).toFixed(2)} %`);
           // End to end (the issue's requirement). When this fails with the parts above within bounds, the
           // resolution dependence is in the iris scale.
-          // Issue 9's target is 2 % for both. It is NOT met yet (2.3-2.4 % measured on two clip frames: the
-          // fitted iris reads about 1.5 % wider at 640x480 than at 1920x1080, cause not found, docs/scale.md),
-          // so the spread is printed against the target and guarded at 3.5 % (it was 5.1 % before the
-          // blur-corrected edge fit). Tighten to RESOLUTION_TARGET when the iris scale gets there.
+          // Issue 9's target: 2 % for both. Measured 0.55-1.39 % since the iris edges are fitted on the frame
+          // before light normalisation (this footage is dim: the normalisation's gain, 3.5 at the 640x480 crop
+          // and 4.6 on the full frame, clipped the sclera and moved the fitted edges; the spreads were
+          // 1.1-2.5 % before, docs/scale.md).
           const RESOLUTION_TARGET = 0.02;
-          const RESOLUTION_GUARD = 0.035;
           const verdict = (x) => (x < RESOLUTION_TARGET ? 'met' : 'NOT MET');
           console.log(`${f.name}: 2 % target: face width ${verdict(w)}, PD ${verdict(pd)}`);
-          assert(w < RESOLUTION_GUARD, `${f.name}: face width differs by ${(w * 100).toFixed(2)} % across resolutions (${parts})`);
-          assert(pd < RESOLUTION_GUARD, `${f.name}: PD differs by ${(pd * 100).toFixed(2)} % across resolutions (${parts})`);
+          assert(w < RESOLUTION_TARGET, `${f.name}: face width differs by ${(w * 100).toFixed(2)} % across resolutions (${parts})`);
+          assert(pd < RESOLUTION_TARGET, `${f.name}: PD differs by ${(pd * 100).toFixed(2)} % across resolutions (${parts})`);
           // The iris scale's share (its budget was 1.5 % beside the width per unit of scale; measured 1.1-1.9 %).
           assert(scale < 0.025, `${f.name}: the iris scale (modelScale) differs by ${(scale * 100).toFixed(2)} % across resolutions`);
         }

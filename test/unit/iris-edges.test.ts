@@ -323,6 +323,38 @@ describe('fitFaceIrises: both eyes from packed landmarks and an RGBA frame', () 
     expect(fits.ms).toBeGreaterThanOrEqual(0);
   });
 
+  it('a light-normalised frame: the grey comes from the raw pixels times the gain, unclipped, and fits as the raw frame does', () => {
+    // A dim eye (sclera 62, iris 17, skin 40) softened as a webcam frame is, and the normalisation's gain 4.6
+    // (the frame's mean luma about 28): its sclera clips at 255 once normalised.
+    const W = 100, H = 60, gain = 4.6;
+    const eye: EyeSpec = { width: W, height: H, cx: 50.3, cy: 30.2, R: 8, skin: 40, sclera: 62, iris: 17, pupil: 6, gaussian: 0.9, upper: -6, lower: 6.4 };
+    const img = drawEye(eye);
+    const raw = new Uint8ClampedArray(W * H * 4);
+    const clipped = new Uint8ClampedArray(W * H * 4);
+    for (let i = 0; i < W * H; i++) {
+      const v = img.data[i]!;
+      raw.set([v, v, v, 255], i * 4);
+      const c = Math.min(255, Math.round(v * gain));
+      clipped.set([c, c, c, 255], i * 4);
+    }
+    const input: IrisInput = { centre: { x: 50.3, y: 30.2 }, edgeA: { x: 41.8, y: 30.2 }, edgeB: { x: 58.8, y: 30.2 }, axis: { x: 1, y: 0 } };
+    const grey = (rgba: Uint8ClampedArray, g = 1) => ({ width: W, height: H, data: eyePixelsOf(rgba, W, 0, 0, W, H, g).grey, x0: 0, y0: 0 });
+    const scaled = eyePixelsOf(raw, W, 0, 0, W, H, gain).grey;
+    expect(scaled).toBeInstanceOf(Float32Array);
+    expect(Math.max(...scaled)).toBeGreaterThan(255); // not clamped
+    const fromRaw = fitIrisEdges(grey(raw), input);
+    const fromGain = fitIrisEdges(grey(raw, gain), input);
+    const fromClipped = fitIrisEdges(grey(clipped), input);
+    expect(fromGain.ok).toBe(true);
+    // The gain scales every grey level alike: the edges are where they are on the raw frame.
+    expect(Math.abs(fromGain.diameter - fromRaw.diameter)).toBeLessThan(0.02);
+    expect(Math.abs(fromGain.diameter - 2 * eye.R)).toBeLessThan(0.25);
+    // The contrast is the normalised frame's (the thresholds stay in the trackers' grey levels).
+    expect(fromGain.contrast).toBeGreaterThan(3 * fromRaw.contrast);
+    // What the clipped pixels would have given instead, for the record (not the path the worker takes).
+    expect(Math.abs(fromClipped.diameter - 2 * eye.R)).toBeGreaterThan(Math.abs(fromGain.diameter - 2 * eye.R));
+  });
+
   it('crop boxes stay on the frame', () => {
     const box = eyeCropBox({ x: 3, y: 2 }, 10, 100, 80);
     expect(box.x).toBe(0);

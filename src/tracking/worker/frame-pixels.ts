@@ -19,6 +19,8 @@ export class FramePixels {
   source: ImageBitmap | ImageData;
   readonly width: number;
   readonly height: number;
+  /** The light normalisation's gain when it was applied to `source` (1 otherwise). */
+  lightGain = 1;
 
   constructor(readonly bitmap: ImageBitmap) {
     this.source = bitmap;
@@ -73,13 +75,14 @@ export class FramePixels {
 
   /**
    * Grey and saturation pixels of a frame box for the iris edge fit: from the frame's pixels when they have been read
-   * anyway (light normalisation), else by drawing only that box of the bitmap to a small canvas.
+   * anyway, else by drawing only that box of the bitmap to a small canvas. A light-normalised frame is read
+   * from the bitmap as it came, its grey scaled by the gain without clipping (`eyePixelsOf`).
    */
   eyePixels(box: { x: number; y: number; width: number; height: number }): EyePixels | null {
     const source = this.source;
-    if (source instanceof ImageData) return eyePixelsOf(source.data, source.width, box.x, box.y, box.width, box.height);
-    const data = drawnBox(source, box);
-    return data && eyePixelsOf(data, box.width, 0, 0, box.width, box.height);
+    if (source instanceof ImageData && this.lightGain === 1) return eyePixelsOf(source.data, source.width, box.x, box.y, box.width, box.height);
+    const data = drawnBox(this.bitmap, box);
+    return data && eyePixelsOf(data, box.width, 0, 0, box.width, box.height, this.lightGain);
   }
 
   /** RGBA pixels of a frame box (row-major, box.width wide), as the tasks see the frame; null without a 2D context. */
@@ -127,7 +130,9 @@ export class LightStep {
     this.frameCount++;
     let normalized = false;
     if (this.mode === 'on' || (this.mode === 'auto' && this.dim)) {
-      normalized = normalizeLight(frame.imageData(), { force: this.mode === 'on' }).applied;
+      const result = normalizeLight(frame.imageData(), { force: this.mode === 'on' });
+      normalized = result.applied;
+      if (result.applied) frame.lightGain = result.gain;
     }
     return { meanLuma: mean, normalized };
   }
