@@ -29,6 +29,8 @@ export interface IrisEdgePoints {
   /** Rows the edge fit kept and its RMS residual (px): which eye to believe when the two disagree. */
   rows?: number;
   residual?: number;
+  /** Whether the fit is the grey-only fallback after its colour-checked fit failed (`IrisEdgeFit.greyFallback`): doubted first when the two eyes disagree. */
+  greyFallback?: boolean;
 }
 
 /**
@@ -133,14 +135,31 @@ export function estimateFacePose(
     eye(FACE.leftIrisCentre, FACE.leftIris, edges?.left),
   ];
   let fromEdges = eyes.filter((e) => e.source === 'edges');
+  // A fit on grey alone after its colour-checked fit failed (`greyFallback`) skipped the test that tells sclera
+  // from a lid's skin: on a smile's narrow opening at 640x360 such fits read 10-42 % wide, frame after frame,
+  // while the other eye's colour-checked fit read 2-6 % small, and a 4-5 px iris behind glasses read 24 % small
+  // alone (docs/scale.md). Such a fit is believed only beside the other eye's fit agreeing with it.
+  const fallback = [!!edges?.right?.greyFallback, !!edges?.left?.greyFallback];
+  const reject = (i: 0 | 1) => {
+    eyes[i] = { ...eye(i === 0 ? FACE.rightIrisCentre : FACE.leftIrisCentre, i === 0 ? FACE.rightIris : FACE.leftIris, null), rejected: true };
+  };
   if (fromEdges.length === 2 && Math.abs(fromEdges[0]!.irisScale / fromEdges[1]!.irisScale - 1) > EYE_DISAGREEMENT) {
     // A real face's irises are within a few per cent of each other: one fit is wrong (a lid, a shadowed
-    // sclera). Keep the better supported one: more rows, then the smaller residual relative to the size.
-    const quality = (e: IrisEdgePoints) => (e.rows ?? 0) - Math.min(0.99, (e.residual ?? 0) / (0.03 * Math.hypot(e.b.x - e.a.x, e.b.y - e.a.y)));
-    const better = quality(edges!.right!) >= quality(edges!.left!) ? 0 : 1;
-    eyes[1 - better] = { ...eyes[1 - better]!, source: 'landmarks', rejected: true };
-    fromEdges = [eyes[better]!];
+    // sclera). A fallback is the suspect (both of them: neither is believed); otherwise keep the better
+    // supported one: more rows, then the smaller residual relative to the size.
+    if (fallback[0] || fallback[1]) {
+      if (fallback[0]) reject(0);
+      if (fallback[1]) reject(1);
+    } else {
+      const quality = (e: IrisEdgePoints) => (e.rows ?? 0) - Math.min(0.99, (e.residual ?? 0) / (0.03 * Math.hypot(e.b.x - e.a.x, e.b.y - e.a.y)));
+      reject(quality(edges!.right!) >= quality(edges!.left!) ? 1 : 0);
+    }
+  } else if (fromEdges.length === 1) {
+    // One eye fitted alone: a fallback has nothing to agree with.
+    const i = eyes[0].source === 'edges' ? 0 : 1;
+    if (fallback[i]) reject(i);
   }
+  fromEdges = eyes.filter((e) => e.source === 'edges');
   const used = fromEdges.length ? fromEdges : eyes;
   const irisScale = used.reduce((s, e) => s + e.irisScale, 0) / used.length;
   const irisPixels = used.reduce((s, e) => s + e.seenPx, 0) / used.length;

@@ -137,6 +137,13 @@ export interface IrisEdgeFit {
   contrast: number;
   /** The edges' blur (Gaussian sigma, px) from the fitted step widths; the diameter is corrected for it. NaN when unknown. */
   blur: number;
+  /**
+   * Whether this is the fit on grey alone after the colour-checked fit (`scleraSaturation`) failed: its bright
+   * side may be a lid's skin, which the colour test refused. The face weighs its two eyes by it when they
+   * disagree (face-pose.ts). False when the colour-checked fit was kept, and when there was no colour test
+   * (no colour, or skin too grey to tell).
+   */
+  greyFallback: boolean;
 }
 
 export interface IrisInput {
@@ -333,7 +340,8 @@ export function fitIrisEdges(img: EyeImage, iris: IrisInput, options: IrisEdgeOp
   const checked = fitBands(img, iris, o);
   if (checked.ok) return checked;
   const { saturation: _colour, ...grey } = img;
-  return fitBands(grey, iris, o);
+  const fallback = fitBands(grey, iris, o);
+  return fallback.ok ? { ...fallback, greyFallback: true } : fallback;
 }
 
 /** The fit at the three band heights (see fitIrisEdges). */
@@ -390,7 +398,7 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const landmarkDiameter = Math.abs(tb - ta);
   const r0 = landmarkDiameter / 2;
   const failed = (reason: IrisEdgeFailure, extra: Partial<IrisEdgeFit> = {}): IrisEdgeFit => ({
-    ok: false, reason, diameter: NaN, landmarkDiameter, a: { ...c }, b: { ...c }, rowsFound: 0, rowsUsed: 0, residual: NaN, contrast: NaN, blur: NaN, ...extra,
+    ok: false, reason, diameter: NaN, landmarkDiameter, a: { ...c }, b: { ...c }, rowsFound: 0, rowsUsed: 0, residual: NaN, contrast: NaN, blur: NaN, greyFallback: false, ...extra,
   });
   if (!(r0 > 2)) return failed('outside');
   // Landmark edge positions along the axis (-side and +side) relative to the centre.
@@ -515,7 +523,7 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const b = { x: centreLine.x + R * u.x, y: centreLine.y + R * u.y };
   const diameter = 2 * R;
   const rowsUsed = Math.min(kept.filter((q) => q.side < 0).length, kept.filter((q) => q.side > 0).length);
-  const result: IrisEdgeFit = { ok: true, diameter, landmarkDiameter, a, b, rowsFound, rowsUsed, residual, contrast, blur };
+  const result: IrisEdgeFit = { ok: true, diameter, landmarkDiameter, a, b, rowsFound, rowsUsed, residual, contrast, blur, greyFallback: false };
   if (!(residual <= Math.max(o.maxResidualPx, o.maxResidualRel * R))) return { ...result, ok: false, reason: 'residual' };
   if (blur > o.blurFloorPx && blur > o.maxBlurRel * R) return { ...result, ok: false, reason: 'blur' };
   const ratio = diameter / landmarkDiameter;

@@ -176,7 +176,12 @@ describe('earrings on photos', function () {
     log.push(`${file} far (left) drop: ${withOccluder.left.count} px drawn with the head occluder, ${bare.left.count} px without; near (right) drop ${withOccluder.right.count} px with, ${bare.right.count} px without`);
     console.log(log.join('\n'));
     if (!(bare.left.count > 20)) failures.push(`the control: without the occluder the far drop is drawn (${bare.left.count} px)`);
-    if (!(withOccluder.left.count <= 0.05 * bare.left.count)) failures.push(`the head hides the far earring (${withOccluder.left.count} of ${bare.left.count} px)`);
+    // At most 12 % of it shows: the tip of the drop, below the jaw where the generic head's neck is slimmer
+    // than hers. Before fallback iris fits had to agree with the other eye (stop 20, docs/scale.md) this face
+    // was scaled from one eye's grey-only 3.9 px fit against its 5.1 px landmarks (through a glasses viewer: PD
+    // 78.2 mm, face width 163 mm): the drop was drawn a quarter smaller and hid entirely (0 of 80 px). With the
+    // landmarks' scale (PD 59.9 mm, face width 127 mm) its tip shows: 13 of 130 px.
+    if (!(withOccluder.left.count <= 0.12 * bare.left.count)) failures.push(`the head hides the far earring (${withOccluder.left.count} of ${bare.left.count} px)`);
     if (!(withOccluder.right.count > 0.5 * bare.right.count)) failures.push('the near drop stays visible');
     await screenshot('turned-drops');
     await screenshot('turned-drops-no-occluder', { occluders: false });

@@ -6,7 +6,7 @@
 //
 // Scene: the photo is a plane of that metric size in three.js (SwiftShader), its eyes' midpoint at a known
 // point (30-70 cm), turned about the vertical axis through that midpoint (yaw 0-20 degrees), rendered
-// through a known pinhole K (50-75 degrees horizontal field of view; one 640x360 case for a webcam-sized
+// through a known pinhole K (50-75 degrees horizontal field of view; two 640x360 cases, yaw 8 and 0, for a webcam-sized
 // iris). Each render is fed once to one <tryon-viewer> (photo mode, viewer.intrinsics = the true K) with a
 // 140 mm parametric frame (pantoscopic tilt 0, temples hidden for the pixel measure).
 //
@@ -18,7 +18,7 @@
 //
 // The issue's targets: median |error| <= 2 %, worst <= 5 % (both measures), PD within 1.5 mm of the
 // labels. The medians are asserted at their target; the worst case and the PD are printed against their
-// targets and guarded at the level reached (see the GUARD constants). A render on which FaceLandmarker finds no face is listed and left out (at most two of 18).
+// targets and guarded at the level reached (see the GUARD constants). A render on which FaceLandmarker finds no face is listed and left out (at most two of 21).
 // The table is printed; docs/scale.md has the before/after tables.
 import * as THREE from 'three';
 import '/dist/define.js';
@@ -40,7 +40,22 @@ const CASES = [
   { fov: 65, width: 1280, height: 720, d: 550, yaw: 20, ox: 0 },
   { fov: 55, width: 1280, height: 720, d: 380, yaw: -5, ox: 15 },
   { fov: 60, width: 640, height: 360, d: 450, yaw: 8, ox: 0 },
+  { fov: 60, width: 640, height: 360, d: 450, yaw: 0, ox: 0 },
 ];
+/**
+ * Renders known to fail the targets by far, each guarded on its own so that it cannot get worse unseen (and
+ * left out of the other renders' worst-case guard; it is in the table and the statistics). Frontal at
+ * 640x360 the Obama portrait's 14 px irises sit in a smile's narrow opening: the right eye's colour-checked
+ * fit fails on every frame and its fit on grey alone reads 10-21 % wide, the left eye's is checked on some
+ * frames (2-4 % small) and grey on others. Fallback fits that do not agree with the other eye are no longer
+ * believed (face-pose.ts); the frame is drawn 10.5 % large and the PD reads 6.5 mm short through the viewer
+ * (a fresh landmarker and FaceStateBuilder on the same render, 20 VIDEO-mode frames, keep the left eye and
+ * read its scale 2-3 % small; why the viewer, whose landmarker has tracked the renders before this one,
+ * ends elsewhere is not explained yet). Before, the wide fits were
+ * kept: 20.4 % large, PD 11.1 mm short (docs/scale.md).
+ */
+const KNOWN = [{ photo: 'face_frontal_obama_pd.jpg', width: 640, yaw: 0, worst: 12, pdMm: 7.5 }];
+const knownOf = (r) => KNOWN.find((k) => k.photo === r.photo && k.width === r.c.width && k.yaw === r.c.yaw);
 
 function intrinsicsFor(c) {
   const fx = c.width / 2 / Math.tan((c.fov * Math.PI) / 360);
@@ -240,7 +255,7 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
     const lines = [
       '| photo | camera | d mm | yaw | iris px | predicted px | camera err % | pixels err % | PD true | PD read | PD err mm |',
       '|---|---|---|---|---|---|---|---|---|---|---|',
-      ...rows.map((r) => `| ${r.photo} | ${r.c.width}x${r.c.height} ${r.c.fov} deg | ${r.c.d} | ${r.c.yaw} | ${f(r.irisPx, 1)} | ${f(r.predicted.camera, 1)} | ${f(r.errCamera)} | ${f(r.errPixels)} | ${f(r.pdTrue)} | ${f(r.pd)} | ${r.pdTrue ? f(r.pd - r.pdTrue) : '-'} |`),
+      ...rows.map((r) => `| ${r.photo}${knownOf(r) ? ' (known, see KNOWN)' : ''} | ${r.c.width}x${r.c.height} ${r.c.fov} deg | ${r.c.d} | ${r.c.yaw} | ${f(r.irisPx, 1)} | ${f(r.predicted.camera, 1)} | ${f(r.errCamera)} | ${f(r.errPixels)} | ${f(r.pdTrue)} | ${f(r.pd)} | ${r.pdTrue ? f(r.pd - r.pdTrue) : '-'} |`),
     ];
     const tracked = rows.filter((r) => Number.isFinite(r.errCamera));
     const abs = (k) => tracked.map((r) => Math.abs(r[k]));
@@ -255,23 +270,23 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
   });
 
   // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: both medians
-  // (camera 0.67 %, pixels 0.95 %: a frame's two eyes are one measure, so the flat render's opposite per-eye
+  // (camera 0.81 %, pixels 0.99 %: a frame's two eyes are one measure, so the flat render's opposite per-eye
   // errors cancel) and the PD on the business photo (worst 0.51 mm). Not met, printed against the targets and
-  // guarded a little above the level reached so they cannot regress unseen: the worst case, 5.6 % / 5.9 %,
-  // and the Obama portrait's PD, worst 3.7 mm (its 14-15 px irises under a smile's narrow lid opening: at
-  // 640x360 only one eye can be measured, and it carries the render's per-eye error alone; docs/scale.md).
+  // guarded a little above the level reached so they cannot regress unseen: the worst case, 5.7 % / 5.9 %,
+  // and the Obama portrait's PD, worst 3.9 mm (its 14-15 px irises under a smile's narrow lid opening: at
+  // 640x360 yaw 8 only one eye can be measured, and it carries the render's per-eye error alone; docs/scale.md).
   // Every figure is the same from run to run: a still's landmarks, pose filter and fit reports are on the
   // tracker's still clock.
   const TARGET = { median: 2, worst: 5, pdMm: 1.5 };
   const GUARD = { within5Missing: 1, worst: 7, pdMmBusiness: TARGET.pdMm, pdMm: 4.5 };
 
   it('draws the frame within 2 % median of the predicted width (camera and pixels; worst case guarded)', () => {
-    assert(rows.length === 18, `all renders measured (${rows.length})`);
+    assert(rows.length === 3 * CASES.length, `all renders measured (${rows.length})`);
     // MediaPipe misses the face on a render now and then (the face-painted photo turned 20 degrees):
     // that is the detector's limit, not the scale's; such renders are listed in the table and left out
     // of the statistics, but at most two of them.
     const tracked = rows.filter((r) => Number.isFinite(r.errCamera));
-    assert(tracked.length >= 16, `a face is tracked on at least 16 of 18 renders (${tracked.length})`);
+    assert(tracked.length >= rows.length - 2, `a face is tracked on all but at most two of ${rows.length} renders (${tracked.length})`);
     for (const key of ['errCamera', 'errPixels']) {
       const errs = tracked.map((r) => Math.abs(r[key]));
       const worst = Math.max(...errs);
@@ -279,19 +294,22 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
       console.log(`${key}: median ${median(errs).toFixed(2)} % (target ${TARGET.median} %: ${median(errs) <= TARGET.median ? 'met' : 'NOT MET'}), worst ${worst.toFixed(2)} % ` +
         `(target ${TARGET.worst} %: ${worst <= TARGET.worst ? 'met' : 'NOT MET'}), ${within} of ${errs.length} within ${TARGET.worst} %`);
       assert(median(errs) <= TARGET.median, `${key}: median |error| ${median(errs).toFixed(2)} % > ${TARGET.median} %`);
-      assert(within >= errs.length - GUARD.within5Missing, `${key}: only ${within} of ${errs.length} renders within ${TARGET.worst} %`);
-      assert(worst <= GUARD.worst, `${key}: worst |error| ${worst.toFixed(2)} % > the ${GUARD.worst} % guard`);
+      const known = tracked.filter((r) => knownOf(r));
+      assert(within >= errs.length - GUARD.within5Missing - known.length, `${key}: only ${within} of ${errs.length} renders within ${TARGET.worst} %`);
+      const others = Math.max(...tracked.filter((r) => !knownOf(r)).map((r) => Math.abs(r[key])));
+      assert(others <= GUARD.worst, `${key}: worst |error| ${others.toFixed(2)} % > the ${GUARD.worst} % guard`);
+      for (const r of known) assert(Math.abs(r[key]) <= knownOf(r).worst, `${key}: ${r.photo} ${r.c.width}x${r.c.height} yaw ${r.c.yaw} (known): |error| ${Math.abs(r[key]).toFixed(2)} % > its ${knownOf(r).worst} % guard`);
     }
   });
 
   it('reads the PD against the labelled PD (target 1.5 mm; guarded)', () => {
     const withPd = rows.filter((r) => r.pdTrue && Number.isFinite(r.pd));
-    assert(withPd.length >= 11, `PD read on the renders of the two photos with both eyes labelled (${withPd.length})`);
+    assert(withPd.length >= 2 * CASES.length - 1, `PD read on the renders of the two photos with both eyes labelled (${withPd.length})`);
     const errs = withPd.map((r) => Math.abs(r.pd - r.pdTrue));
     const within = errs.filter((e) => e <= TARGET.pdMm).length;
     console.log(`PD: ${within} of ${errs.length} within ${TARGET.pdMm} mm (target: all), worst ${Math.max(...errs).toFixed(2)} mm`);
     for (const r of withPd) {
-      const bound = r.photo.startsWith('business') ? GUARD.pdMmBusiness : GUARD.pdMm;
+      const bound = knownOf(r)?.pdMm ?? (r.photo.startsWith('business') ? GUARD.pdMmBusiness : GUARD.pdMm);
       assert(Math.abs(r.pd - r.pdTrue) <= bound, `${r.photo} ${r.c.fov} deg ${r.c.d} mm yaw ${r.c.yaw}: PD ${r.pd.toFixed(2)} vs ${r.pdTrue.toFixed(2)} mm (guard ${bound} mm)`);
     }
   });

@@ -99,7 +99,7 @@ function widened(e: IrisEdgePoints, k: number): IrisEdgePoints {
 
 /** A trusted image fit with these edges, as the worker reports one. */
 function edgeFit(p: IrisEdgePoints): IrisEdgeFit {
-  return { ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100 };
+  return { ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100, blur: 0.5, greyFallback: p.greyFallback ?? false };
 }
 
 describe('the iris scale is the horizontal diameter in the face frame', () => {
@@ -161,6 +161,39 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
     expect(est.eyes[1].rejected).toBe(true);
     expect(est.eyes[0].rejected).toBeUndefined();
     expect(est.irisScale).toBeCloseTo(1, 3);
+  });
+
+  it('when the two eyes disagree, believes a grey-only fallback fit only beside an agreeing other eye, whatever its rows', () => {
+    const R = mulMat3(rodrigues({ x: 0, y: -0.15, z: 0 }), FRONTAL);
+    const t = { x: 0, y: 0, z: 450 };
+    const landmarks = render(R, t, 1);
+    const edges = trueEdges(R, t, 1, 12);
+    // The right eye's colour-checked fit failed and its fit on grey alone caught the lid's skin beside the
+    // iris: 20 % wide, on more rows than the left eye's colour-checked fit.
+    const wide = { ...widened(edges.right, 1.2), rows: 4, residual: 0.2, greyFallback: true };
+    const est = estimateFacePose(landmarks, K, undefined, { right: wide, left: { ...edges.left, rows: 3, residual: 0.26 } });
+    expect(est.eyes[0].rejected).toBe(true);
+    expect(est.eyes[1].rejected).toBeUndefined();
+    expect(est.irisScale).toBeCloseTo(1, 3);
+    // Neither a fallback: the rows decide, as before.
+    const rows = estimateFacePose(landmarks, K, undefined, { right: { ...wide, greyFallback: false }, left: { ...edges.left, rows: 3, residual: 0.26 } });
+    expect(rows.eyes[1].rejected).toBe(true);
+    // Both fallbacks: neither is believed (the frame reads the landmarks; FaceStateBuilder adds no sample).
+    const both = estimateFacePose(landmarks, K, undefined, { right: wide, left: { ...edges.left, rows: 3, residual: 0.26, greyFallback: true } });
+    expect(both.eyes.every((e) => e.rejected && e.source === 'landmarks')).toBe(true);
+    expect(both.irisSource).toBe('landmarks');
+    expect(both.irisScale).toBeCloseTo(estimateFacePose(landmarks, K).irisScale, 6);
+    // Two fallbacks that agree are believed.
+    const agree = estimateFacePose(landmarks, K, undefined, { right: { ...edges.right, greyFallback: true }, left: { ...edges.left, greyFallback: true } });
+    expect(agree.eyes.every((e) => e.source === 'edges' && !e.rejected)).toBe(true);
+    // A fallback alone (the other eye not fitted) has nothing to agree with: not believed.
+    const alone = estimateFacePose(landmarks, K, undefined, { right: wide, left: null });
+    expect(alone.eyes[0].rejected).toBe(true);
+    expect(alone.irisSource).toBe('landmarks');
+    // A colour-checked fit alone is, as before.
+    const checkedAlone = estimateFacePose(landmarks, K, undefined, { right: edges.right, left: null });
+    expect(checkedAlone.irisSource).toBe('edges');
+    expect(checkedAlone.irisScale).toBeCloseTo(1, 3);
   });
 
   it('keeps and averages both eyes when they differ by less than 15 % (pose error on a turned face)', () => {

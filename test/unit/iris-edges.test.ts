@@ -253,6 +253,20 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     // Where the skin is not saturated (a grey image), the test is off and the result is the grey fit's.
     const flat = fitIrisEdges({ ...grey, saturation: new Uint8Array(grey.data.length).fill(10) }, lm);
     expect(flat.diameter).toBe(plain.diameter);
+    // None of these is the grey fallback of a failed colour-checked fit (the face weighs its eyes by it).
+    expect(checked.greyFallback).toBe(false);
+    expect(plain.greyFallback).toBe(false);
+    expect(flat.greyFallback).toBe(false);
+  });
+
+  it('the fallback to grey alone, where the colour-checked fit fails, is marked as such', () => {
+    // Sclera as saturated as the skin on every row: no edge passes the colour test, so the eye is fitted on grey.
+    const eye: EyeSpec = { cx: 40.3, cy: 30.6, R: 10, gaussian: 0.8 };
+    const grey = drawEye(eye);
+    const saturation = new Uint8Array(grey.data.length).fill(120);
+    const fit = fitIrisEdges({ ...grey, saturation }, input(eye));
+    expect(fit.ok).toBe(true);
+    expect(fit.greyFallback).toBe(true);
   });
 
   it('refuses a squint whose lids cover the centre band (falls back to the landmarks)', () => {
