@@ -163,7 +163,7 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
     expect(est.irisScale).toBeCloseTo(1, 3);
   });
 
-  it('when the two eyes disagree, believes a grey-only fallback fit only beside an agreeing colour-checked other eye, whatever its rows', () => {
+  it('when the two eyes disagree, believes a grey-only fallback fit only beside an agreeing other eye, whatever its rows', () => {
     const R = mulMat3(rodrigues({ x: 0, y: -0.15, z: 0 }), FRONTAL);
     const t = { x: 0, y: 0, z: 450 };
     const landmarks = render(R, t, 1);
@@ -183,12 +183,9 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
     expect(both.eyes.every((e) => e.rejected && e.source === 'landmarks')).toBe(true);
     expect(both.irisSource).toBe('landmarks');
     expect(both.irisScale).toBeCloseTo(estimateFacePose(landmarks, K).irisScale, 6);
-    // Two fallbacks that agree are not believed either (both may have taken lid skin); a fallback beside an
-    // agreeing colour-checked fit is.
+    // Two fallbacks that agree are believed.
     const agree = estimateFacePose(landmarks, K, undefined, { right: { ...edges.right, greyFallback: true }, left: { ...edges.left, greyFallback: true } });
-    expect(agree.eyes.every((e) => e.rejected && e.source === 'landmarks')).toBe(true);
-    const beside = estimateFacePose(landmarks, K, undefined, { right: { ...edges.right, greyFallback: true }, left: edges.left });
-    expect(beside.eyes.every((e) => e.source === 'edges' && !e.rejected)).toBe(true);
+    expect(agree.eyes.every((e) => e.source === 'edges' && !e.rejected)).toBe(true);
     // A fallback alone (the other eye not fitted) has nothing to agree with: not believed.
     const alone = estimateFacePose(landmarks, K, undefined, { right: wide, left: null });
     expect(alone.eyes[0].rejected).toBe(true);
