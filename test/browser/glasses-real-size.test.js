@@ -48,10 +48,12 @@ const CASES = [
  * 640x360 the Obama portrait's 14 px irises sit in a smile's narrow opening: the right eye's colour-checked
  * fit fails on every frame and its fit on grey alone reads 10-21 % wide, the left eye's is checked on some
  * frames (2-4 % small) and grey on others. Fallback fits that do not agree with the other eye are no longer
- * believed (face-pose.ts); the frame is drawn 10.5 % large and the PD reads 6.5 mm short through the viewer
- * (a fresh landmarker and FaceStateBuilder on the same render, 20 VIDEO-mode frames, keep the left eye and
- * read its scale 2-3 % small; why the viewer, whose landmarker has tracked the renders before this one,
- * ends elsewhere is not explained yet). Before, the wide fits were
+ * believed (face-pose.ts); the frame is drawn 10.5 % large and the PD reads 6.5 mm short through the viewer.
+ * The viewer's own frames (logged by wrapping FaceStateBuilder.build) show why: on one frame both eyes were
+ * fallbacks that agreed, 17.1 and 15.8 px (+17 % and +11 %: a smile narrows both eyes), and that pair set the
+ * scale. Not believing two agreeing fallbacks either put this render at -3.65 %, but on the dim clip of
+ * hat-turns.test.js both eyes fall back on frames where they are right, and its first still then took the
+ * landmarks' scale, 20 % off (docs/scale.md). Before, the wide fits were
  * kept: 20.4 % large, PD 11.1 mm short (docs/scale.md).
  */
 const KNOWN = [{ photo: 'face_frontal_obama_pd.jpg', width: 640, yaw: 0, worst: 12, pdMm: 7.5 }];
