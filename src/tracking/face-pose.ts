@@ -31,6 +31,8 @@ export interface IrisEdgePoints {
   residual?: number;
   /** Whether the fit is the grey-only fallback after its colour-checked fit failed (`IrisEdgeFit.greyFallback`): doubted first when the two eyes disagree. */
   greyFallback?: boolean;
+  /** Whether a fallback's colour test ran on a dim frame, where it fails on noise (`IrisEdgeFit.colourNoiseBound`). */
+  colourNoiseBound?: boolean;
 }
 
 /**
@@ -138,8 +140,12 @@ export function estimateFacePose(
   // A fit on grey alone after its colour-checked fit failed (`greyFallback`) skipped the test that tells sclera
   // from a lid's skin: on a smile's narrow opening at 640x360 such fits read 10-42 % wide, frame after frame,
   // while the other eye's colour-checked fit read 2-6 % small, and a 4-5 px iris behind glasses read 24 % small
-  // alone (docs/scale.md). Such a fit is believed only beside the other eye's fit agreeing with it.
+  // alone (docs/scale.md). Such a fit is believed only beside the other eye's fit agreeing with it, and two
+  // fallbacks that agree only on a dim frame: in good light both can take lid skin (a smile narrows both eyes;
+  // 17.1 and 15.8 px against 14.6 and 14.2 on the Obama portrait at 640x360), while in dim light the colour
+  // test fails on noise and both fits are right (the dim clip face_thumbsup_dim).
   const fallback = [!!edges?.right?.greyFallback, !!edges?.left?.greyFallback];
+  const noiseBound = [!!edges?.right?.colourNoiseBound, !!edges?.left?.colourNoiseBound];
   const reject = (i: 0 | 1) => {
     eyes[i] = { ...eye(i === 0 ? FACE.rightIrisCentre : FACE.leftIrisCentre, i === 0 ? FACE.rightIris : FACE.leftIris, null), rejected: true };
   };
@@ -154,6 +160,10 @@ export function estimateFacePose(
       const quality = (e: IrisEdgePoints) => (e.rows ?? 0) - Math.min(0.99, (e.residual ?? 0) / (0.03 * Math.hypot(e.b.x - e.a.x, e.b.y - e.a.y)));
       reject(quality(edges!.right!) >= quality(edges!.left!) ? 1 : 0);
     }
+  } else if (fromEdges.length === 2 && fallback[0] && fallback[1] && !(noiseBound[0] && noiseBound[1])) {
+    // Two fallbacks that agree in good light: nothing checked either.
+    reject(0);
+    reject(1);
   } else if (fromEdges.length === 1) {
     // One eye fitted alone: a fallback has nothing to agree with.
     const i = eyes[0].source === 'edges' ? 0 : 1;

@@ -163,7 +163,7 @@ export class FaceStateBuilder {
    * @param earLobes the ear lobes the worker found on the frame, when an item asked for them
    */
   build(landmarks: readonly Vec2[], k: Intrinsics, timeMs: number, irisDiameterMm: number, iris?: { right: IrisEdgeFit; left: IrisEdgeFit } | null, earLobes?: FaceEarLobes): FaceState {
-    const trusted = (fit: IrisEdgeFit | undefined): IrisEdgePoints | null => (fit && fit.ok ? { a: fit.a, b: fit.b, rows: fit.rowsUsed, residual: fit.residual, greyFallback: fit.greyFallback } : null);
+    const trusted = (fit: IrisEdgeFit | undefined): IrisEdgePoints | null => (fit && fit.ok ? { a: fit.a, b: fit.b, rows: fit.rowsUsed, residual: fit.residual, greyFallback: fit.greyFallback, colourNoiseBound: fit.colourNoiseBound } : null);
     const edges = { right: trusted(iris?.right), left: trusted(iris?.left) };
     const estimate = estimateFacePose(landmarks, k, this.previous ?? undefined, edges);
     this.previous = estimate.canonicalPose;

@@ -46,6 +46,12 @@ export interface EyeImage {
    * It tells sclera (nearly white) from eyelid skin: see `scleraSaturation`.
    */
   saturation?: ArrayLike<number>;
+  /**
+   * Whether the saturation comes from a dim frame's raw pixels (the light normalisation's gain was above 1: a
+   * mean luma under 40 of 255). There the channels of sclera and skin are a few tens of levels, their noise
+   * a large part of (max - min) / max, and the colour test fails on real sclera: see `colourNoiseBound`.
+   */
+  dim?: boolean;
   x0: number;
   y0: number;
 }
@@ -144,6 +150,13 @@ export interface IrisEdgeFit {
    * (no colour, or skin too grey to tell).
    */
   greyFallback: boolean;
+  /**
+   * Whether a fallback's colour test ran on a dim frame (`EyeImage.dim`), where it fails on noise as often as on
+   * skin: on the dim clip face_thumbsup_dim both eyes fall back on frames whose fits are right. The face
+   * believes two agreeing fallbacks only when both are noise-bound (face-pose.ts). False for a kept
+   * colour-checked fit.
+   */
+  colourNoiseBound: boolean;
 }
 
 export interface IrisInput {
@@ -341,7 +354,7 @@ export function fitIrisEdges(img: EyeImage, iris: IrisInput, options: IrisEdgeOp
   if (checked.ok) return checked;
   const { saturation: _colour, ...grey } = img;
   const fallback = fitBands(grey, iris, o);
-  return fallback.ok ? { ...fallback, greyFallback: true } : fallback;
+  return fallback.ok ? { ...fallback, greyFallback: true, colourNoiseBound: !!img.dim } : fallback;
 }
 
 /** The fit at the three band heights (see fitIrisEdges). */
@@ -398,7 +411,7 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const landmarkDiameter = Math.abs(tb - ta);
   const r0 = landmarkDiameter / 2;
   const failed = (reason: IrisEdgeFailure, extra: Partial<IrisEdgeFit> = {}): IrisEdgeFit => ({
-    ok: false, reason, diameter: NaN, landmarkDiameter, a: { ...c }, b: { ...c }, rowsFound: 0, rowsUsed: 0, residual: NaN, contrast: NaN, blur: NaN, greyFallback: false, ...extra,
+    ok: false, reason, diameter: NaN, landmarkDiameter, a: { ...c }, b: { ...c }, rowsFound: 0, rowsUsed: 0, residual: NaN, contrast: NaN, blur: NaN, greyFallback: false, colourNoiseBound: false, ...extra,
   });
   if (!(r0 > 2)) return failed('outside');
   // Landmark edge positions along the axis (-side and +side) relative to the centre.
@@ -523,7 +536,7 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   const b = { x: centreLine.x + R * u.x, y: centreLine.y + R * u.y };
   const diameter = 2 * R;
   const rowsUsed = Math.min(kept.filter((q) => q.side < 0).length, kept.filter((q) => q.side > 0).length);
-  const result: IrisEdgeFit = { ok: true, diameter, landmarkDiameter, a, b, rowsFound, rowsUsed, residual, contrast, blur, greyFallback: false };
+  const result: IrisEdgeFit = { ok: true, diameter, landmarkDiameter, a, b, rowsFound, rowsUsed, residual, contrast, blur, greyFallback: false, colourNoiseBound: false };
   if (!(residual <= Math.max(o.maxResidualPx, o.maxResidualRel * R))) return { ...result, ok: false, reason: 'residual' };
   if (blur > o.blurFloorPx && blur > o.maxBlurRel * R) return { ...result, ok: false, reason: 'blur' };
   const ratio = diameter / landmarkDiameter;
@@ -557,6 +570,8 @@ export function eyeCropBox(centre: Vec2, landmarkRadius: number, frameWidth: num
 export interface EyePixels {
   grey: ArrayLike<number>;
   saturation?: ArrayLike<number>;
+  /** The frame was dim and light-normalised (`EyeImage.dim`). */
+  dim?: boolean;
 }
 
 /**
@@ -567,7 +582,7 @@ export interface EyePixels {
  * edge inwards by an amount that depends on the gain, and the gain on the frame's mean, so one dim clip
  * read its iris 1.5-2.7 % smaller at 1280x720 than at a 640x480 crop of it (docs/scale.md).
  */
-export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number, gain = 1): { grey: Uint8Array | Float32Array; saturation: Uint8Array } {
+export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number, by: number, width: number, height: number, gain = 1): { grey: Uint8Array | Float32Array; saturation: Uint8Array; dim: boolean } {
   const grey = gain === 1 ? new Uint8Array(width * height) : new Float32Array(width * height);
   const saturation = new Uint8Array(width * height);
   for (let y = 0; y < height; y++) {
@@ -580,7 +595,7 @@ export function eyePixelsOf(rgba: ArrayLike<number>, stride: number, bx: number,
       saturation[y * width + x] = max > 0 ? Math.round((255 * (max - min)) / max) : 0;
     }
   }
-  return { grey, saturation };
+  return { grey, saturation, dim: gain > 1 };
 }
 
 /** Both irises of a 478-point face (x, y interleaved with z: 3 numbers a landmark, image pixels). */
@@ -628,8 +643,8 @@ export function fitFaceIrises(
     const box = eyeCropBox(iris.centre, r, frameWidth, frameHeight);
     const pixels = box.width > 2 && box.height > 2 ? read(box) : null;
     if (!pixels) return fitIrisEdges({ width: 0, height: 0, data: [], x0: 0, y0: 0 }, iris, options);
-    const { grey: data, saturation } = pixels;
-    return fitIrisEdges({ width: box.width, height: box.height, data, ...(saturation ? { saturation } : {}), x0: box.x + centreOffset, y0: box.y + centreOffset }, iris, options);
+    const { grey: data, saturation, dim } = pixels;
+    return fitIrisEdges({ width: box.width, height: box.height, data, ...(saturation ? { saturation } : {}), ...(dim ? { dim } : {}), x0: box.x + centreOffset, y0: box.y + centreOffset }, iris, options);
   };
   const right = one(inputs.right);
   const left = one(inputs.left);

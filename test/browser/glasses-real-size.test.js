@@ -40,24 +40,14 @@ const CASES = [
   { fov: 65, width: 1280, height: 720, d: 550, yaw: 20, ox: 0 },
   { fov: 55, width: 1280, height: 720, d: 380, yaw: -5, ox: 15 },
   { fov: 60, width: 640, height: 360, d: 450, yaw: 8, ox: 0 },
+  // Frontal at 640x360 the Obama portrait's 14 px irises sit in a smile's narrow opening: the right eye's
+  // colour-checked fit fails on every frame and its fit on grey alone reads 10-21 % wide. That fit used to win
+  // against the left eye's checked one (more rows): the frame was drawn 20.4 % large, PD 11.1 mm short. Then
+  // a disagreeing grey-only fit was dropped, and one frame whose two fallbacks agreed (17.1 and 15.8 px, both
+  // on lid skin) still drew it 10.5 % large. Now two agreeing fallbacks count only on a dim frame, where the
+  // colour test fails on noise (face-pose.ts).
   { fov: 60, width: 640, height: 360, d: 450, yaw: 0, ox: 0 },
 ];
-/**
- * Renders known to fail the targets by far, each guarded on its own so that it cannot get worse unseen (and
- * left out of the other renders' worst-case guard; it is in the table and the statistics). Frontal at
- * 640x360 the Obama portrait's 14 px irises sit in a smile's narrow opening: the right eye's colour-checked
- * fit fails on every frame and its fit on grey alone reads 10-21 % wide, the left eye's is checked on some
- * frames (2-4 % small) and grey on others. Fallback fits that do not agree with the other eye are no longer
- * believed (face-pose.ts); the frame is drawn 10.5 % large and the PD reads 6.5 mm short through the viewer.
- * The viewer's own frames (logged by wrapping FaceStateBuilder.build) show why: on one frame both eyes were
- * fallbacks that agreed, 17.1 and 15.8 px (+17 % and +11 %: a smile narrows both eyes), and that pair set the
- * scale. Not believing two agreeing fallbacks either put this render at -3.65 %, but on the dim clip of
- * hat-turns.test.js both eyes fall back on frames where they are right, and its first still then took the
- * landmarks' scale, 20 % off (docs/scale.md). Before, the wide fits were
- * kept: 20.4 % large, PD 11.1 mm short (docs/scale.md).
- */
-const KNOWN = [{ photo: 'face_frontal_obama_pd.jpg', width: 640, yaw: 0, worst: 12, pdMm: 7.5 }];
-const knownOf = (r) => KNOWN.find((k) => k.photo === r.photo && k.width === r.c.width && k.yaw === r.c.yaw);
 
 function intrinsicsFor(c) {
   const fx = c.width / 2 / Math.tan((c.fov * Math.PI) / 360);
@@ -257,7 +247,7 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
     const lines = [
       '| photo | camera | d mm | yaw | iris px | predicted px | camera err % | pixels err % | PD true | PD read | PD err mm |',
       '|---|---|---|---|---|---|---|---|---|---|---|',
-      ...rows.map((r) => `| ${r.photo}${knownOf(r) ? ' (known, see KNOWN)' : ''} | ${r.c.width}x${r.c.height} ${r.c.fov} deg | ${r.c.d} | ${r.c.yaw} | ${f(r.irisPx, 1)} | ${f(r.predicted.camera, 1)} | ${f(r.errCamera)} | ${f(r.errPixels)} | ${f(r.pdTrue)} | ${f(r.pd)} | ${r.pdTrue ? f(r.pd - r.pdTrue) : '-'} |`),
+      ...rows.map((r) => `| ${r.photo} | ${r.c.width}x${r.c.height} ${r.c.fov} deg | ${r.c.d} | ${r.c.yaw} | ${f(r.irisPx, 1)} | ${f(r.predicted.camera, 1)} | ${f(r.errCamera)} | ${f(r.errPixels)} | ${f(r.pdTrue)} | ${f(r.pd)} | ${r.pdTrue ? f(r.pd - r.pdTrue) : '-'} |`),
     ];
     const tracked = rows.filter((r) => Number.isFinite(r.errCamera));
     const abs = (k) => tracked.map((r) => Math.abs(r[k]));
@@ -296,11 +286,8 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
       console.log(`${key}: median ${median(errs).toFixed(2)} % (target ${TARGET.median} %: ${median(errs) <= TARGET.median ? 'met' : 'NOT MET'}), worst ${worst.toFixed(2)} % ` +
         `(target ${TARGET.worst} %: ${worst <= TARGET.worst ? 'met' : 'NOT MET'}), ${within} of ${errs.length} within ${TARGET.worst} %`);
       assert(median(errs) <= TARGET.median, `${key}: median |error| ${median(errs).toFixed(2)} % > ${TARGET.median} %`);
-      const known = tracked.filter((r) => knownOf(r));
-      assert(within >= errs.length - GUARD.within5Missing - known.length, `${key}: only ${within} of ${errs.length} renders within ${TARGET.worst} %`);
-      const others = Math.max(...tracked.filter((r) => !knownOf(r)).map((r) => Math.abs(r[key])));
-      assert(others <= GUARD.worst, `${key}: worst |error| ${others.toFixed(2)} % > the ${GUARD.worst} % guard`);
-      for (const r of known) assert(Math.abs(r[key]) <= knownOf(r).worst, `${key}: ${r.photo} ${r.c.width}x${r.c.height} yaw ${r.c.yaw} (known): |error| ${Math.abs(r[key]).toFixed(2)} % > its ${knownOf(r).worst} % guard`);
+      assert(within >= errs.length - GUARD.within5Missing, `${key}: only ${within} of ${errs.length} renders within ${TARGET.worst} %`);
+      assert(worst <= GUARD.worst, `${key}: worst |error| ${worst.toFixed(2)} % > the ${GUARD.worst} % guard`);
     }
   });
 
@@ -311,7 +298,7 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
     const within = errs.filter((e) => e <= TARGET.pdMm).length;
     console.log(`PD: ${within} of ${errs.length} within ${TARGET.pdMm} mm (target: all), worst ${Math.max(...errs).toFixed(2)} mm`);
     for (const r of withPd) {
-      const bound = knownOf(r)?.pdMm ?? (r.photo.startsWith('business') ? GUARD.pdMmBusiness : GUARD.pdMm);
+      const bound = r.photo.startsWith('business') ? GUARD.pdMmBusiness : GUARD.pdMm;
       assert(Math.abs(r.pd - r.pdTrue) <= bound, `${r.photo} ${r.c.fov} deg ${r.c.d} mm yaw ${r.c.yaw}: PD ${r.pd.toFixed(2)} vs ${r.pdTrue.toFixed(2)} mm (guard ${bound} mm)`);
     }
   });

@@ -99,7 +99,7 @@ function widened(e: IrisEdgePoints, k: number): IrisEdgePoints {
 
 /** A trusted image fit with these edges, as the worker reports one. */
 function edgeFit(p: IrisEdgePoints): IrisEdgeFit {
-  return { ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100, blur: 0.5, greyFallback: p.greyFallback ?? false };
+  return { ok: true, diameter: 1, landmarkDiameter: 1, a: p.a, b: p.b, rowsFound: 7, rowsUsed: 7, residual: 0.05, contrast: 100, blur: 0.5, greyFallback: p.greyFallback ?? false, colourNoiseBound: p.colourNoiseBound ?? false };
 }
 
 describe('the iris scale is the horizontal diameter in the face frame', () => {
@@ -183,9 +183,21 @@ describe('the iris scale is the horizontal diameter in the face frame', () => {
     expect(both.eyes.every((e) => e.rejected && e.source === 'landmarks')).toBe(true);
     expect(both.irisSource).toBe('landmarks');
     expect(both.irisScale).toBeCloseTo(estimateFacePose(landmarks, K).irisScale, 6);
-    // Two fallbacks that agree are believed.
+    // Two fallbacks that agree in good light: both may have taken lid skin (a smile narrows both eyes), so
+    // neither is believed.
     const agree = estimateFacePose(landmarks, K, undefined, { right: { ...edges.right, greyFallback: true }, left: { ...edges.left, greyFallback: true } });
-    expect(agree.eyes.every((e) => e.source === 'edges' && !e.rejected)).toBe(true);
+    expect(agree.eyes.every((e) => e.rejected && e.source === 'landmarks')).toBe(true);
+    // On a dim frame the colour test fails on noise: two agreeing fallbacks are believed there, not one beside
+    // a good-light fallback.
+    const dim = { greyFallback: true, colourNoiseBound: true };
+    const agreeDim = estimateFacePose(landmarks, K, undefined, { right: { ...edges.right, ...dim }, left: { ...edges.left, ...dim } });
+    expect(agreeDim.eyes.every((e) => e.source === 'edges' && !e.rejected)).toBe(true);
+    expect(agreeDim.irisScale).toBeCloseTo(1, 3);
+    const mixed = estimateFacePose(landmarks, K, undefined, { right: { ...edges.right, ...dim }, left: { ...edges.left, greyFallback: true } });
+    expect(mixed.irisSource).toBe('landmarks');
+    // Disagreeing dim fallbacks are dropped all the same.
+    const wideDim = estimateFacePose(landmarks, K, undefined, { right: { ...wide, ...dim }, left: { ...edges.left, ...dim } });
+    expect(wideDim.irisSource).toBe('landmarks');
     // A fallback alone (the other eye not fitted) has nothing to agree with: not believed.
     const alone = estimateFacePose(landmarks, K, undefined, { right: wide, left: null });
     expect(alone.eyes[0].rejected).toBe(true);

@@ -267,6 +267,15 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     const fit = fitIrisEdges({ ...grey, saturation }, input(eye));
     expect(fit.ok).toBe(true);
     expect(fit.greyFallback).toBe(true);
+    expect(fit.colourNoiseBound).toBe(false);
+    // On a dim frame's pixels the failed colour test is marked as noise-bound.
+    const dim = fitIrisEdges({ ...grey, saturation, dim: true }, input(eye));
+    expect(dim.greyFallback && dim.colourNoiseBound).toBe(true);
+    expect(dim.diameter).toBe(fit.diameter);
+    // A kept colour-checked fit is neither.
+    const checked = fitIrisEdges({ ...grey, saturation: new Uint8Array(grey.data.length).fill(0).map((_, i) => (grey.data[i]! > 150 ? 5 : 120)), dim: true }, input(eye));
+    expect(checked.ok).toBe(true);
+    expect(checked.greyFallback || checked.colourNoiseBound).toBe(false);
   });
 
   it('refuses a squint whose lids cover the centre band (falls back to the landmarks)', () => {
