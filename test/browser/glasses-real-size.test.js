@@ -3,6 +3,8 @@
 // Truth: test/fixtures/iris-labels.json holds hand-labelled horizontal limbus edges (white-to-white) of the
 // irises of three source photos. Each photo's mm per pixel is 11.7 mm / its mean labelled HVID; where both
 // eyes are labelled, the true PD is the labelled iris centres' distance in mm.
+// The Obama portrait was re-labelled blind on 2026-12-18: no row with sclera on both sides crosses its irises'
+// centres, and its HVIDs are circles through the visible rows' edges (+/- 0.6 px, 3.7 %; the fixture says how).
 //
 // Scene: the photo is a plane of that metric size in three.js (SwiftShader), its eyes' midpoint at a known
 // point (30-70 cm), turned about the vertical axis through that midpoint (yaw 0-20 degrees), rendered
@@ -45,7 +47,8 @@ const CASES = [
   // against the left eye's checked one (more rows): the frame was drawn 20.4 % large, PD 11.1 mm short. Then
   // a disagreeing grey-only fit was dropped, and one frame whose two fallbacks agreed (17.1 and 15.8 px, both
   // on lid skin) still drew it 10.5 % large. Now two agreeing fallbacks count only on a dim frame, where the
-  // colour test fails on noise (face-pose.ts).
+  // colour test fails on noise (face-pose.ts); against the re-labelled irises both eyes fall back on every
+  // frame here, and the frame takes the landmarks' scale.
   { fov: 60, width: 640, height: 360, d: 450, yaw: 0, ox: 0 },
 ];
 
@@ -262,15 +265,17 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
   });
 
   // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: both medians
-  // (camera 0.81 %, pixels 0.99 %: a frame's two eyes are one measure, so the flat render's opposite per-eye
-  // errors cancel) and the PD on the business photo (worst 0.51 mm). Not met, printed against the targets and
-  // guarded a little above the level reached so they cannot regress unseen: the worst case, 5.7 % / 5.9 %,
-  // and the Obama portrait's PD, worst 3.9 mm (its 14-15 px irises under a smile's narrow lid opening: at
-  // 640x360 yaw 8 only one eye can be measured, and it carries the render's per-eye error alone; docs/scale.md).
-  // Every figure is the same from run to run: a still's landmarks, pose filter and fit reports are on the
-  // tracker's still clock.
+  // (a frame's two eyes are one measure, so the flat render's opposite per-eye errors cancel) and the PD on
+  // the business photo. Not met, printed against the targets and guarded a little above the level reached so
+  // they cannot regress unseen: the worst case and the Obama portrait's PD. Against its blind re-labelled
+  // irises (test/fixtures/iris-labels.json, 'relabelled'; the first labels averaged chords below the hidden
+  // centre row and read its HVID 5.4 % short) it reads 2.1-2.8 % small at 1280x720 (PD +1.3 to +1.8 mm), and at
+  // 640x360 both eyes' colour-checked fits fail on every frame (14 px irises in a smile's narrow opening): the
+  // fallbacks are not believed in good light, and the landmarks' scale draws the frame 7-8 % large (PD 4.1-4.6
+  // mm short; docs/scale.md). Every figure is the same from run to run: a still's landmarks, pose filter and
+  // fit reports are on the tracker's still clock.
   const TARGET = { median: 2, worst: 5, pdMm: 1.5 };
-  const GUARD = { within5Missing: 1, worst: 7, pdMmBusiness: TARGET.pdMm, pdMm: 4.5 };
+  const GUARD = { within5Missing: 2, worst: 8.5, pdMmBusiness: TARGET.pdMm, pdMm: 5 };
 
   it('draws the frame within 2 % median of the predicted width (camera and pixels; worst case guarded)', () => {
     assert(rows.length === 3 * CASES.length, `all renders measured (${rows.length})`);
