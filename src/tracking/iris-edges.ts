@@ -492,9 +492,10 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   }
   let residual = Math.sqrt(kept.reduce((sum, q) => sum + residualOf(q) ** 2, 0) / kept.length);
   // A narrow band of rows (a squint, a small iris under low lids) does not show the circle's curvature:
-  // its radius is then unreliable. Use the chords instead: the median width of the rows with both edges,
-  // on the rows' mean offset (a chord within a third of the radius of the centre is within 6 % of the
-  // diameter, usually far closer).
+  // its radius is then unreliable. Use the chords instead, with the curvature a circle must have
+  // (`chordCircle`): where a smile's lids hide the centre row, every visible chord is short of the diameter,
+  // and their median read the Obama portrait's eyes 6-8 % small (a chord 0.35 R off the centre is 6 % short;
+  // docs/scale.md).
   const spread = (side: number) => {
     const vs = kept.filter((q) => q.side === side).map((q) => q.v);
     return Math.max(...vs) - Math.min(...vs);
@@ -508,9 +509,10 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
     if (widths.length < o.minRows) return failed('rows', { rowsFound });
     widths.sort((x, y) => x.w - y.w);
     const med = widths[widths.length >> 1]!;
-    R = med.w / 2;
+    const chords = chordCircle(widths, r0);
+    R = chords.R;
     ct = widths.reduce((sum, q) => sum + q.mid, 0) / widths.length;
-    cv = widths.reduce((sum, q) => sum + q.v, 0) / widths.length;
+    cv = chords.cv;
     residual = Math.sqrt(widths.reduce((sum, q) => sum + ((q.w - med.w) / 2) ** 2, 0) / widths.length);
   }
   // Curvature: blurring a disc (optics, focus, resampling: Gaussian sigma px) moves its half-way contour
@@ -545,6 +547,44 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
 }
 
 /** Solves the 3x3 system m x = rhs (row-major m) by Cramer's rule; null when singular. */
+/**
+ * The circle a band of chords lies on, with the curvature a circle must have: a chord of width w at offset v
+ * across the axis satisfies w^2 / 4 + v^2 = (R^2 - cv^2) + 2 cv v, linear in v, so a least-squares line
+ * through the chords gives the centre row cv (half its slope) and then R, even where the band is too narrow
+ * for the circle fit's own curvature and no row crosses the centre. Refitted once without the chords far off
+ * it. The centre row is kept within `CHORD_CENTRE_REACH` radii of the band's middle: beyond it the slope is
+ * more noise than geometry. A band on the centre row gives a flat line and R the chords' own half-width.
+ */
+function chordCircle(widths: readonly { w: number; v: number }[], r0: number): { R: number; cv: number } {
+  const line = (rows: readonly { w: number; v: number }[]) => {
+    const n = rows.length;
+    const mv = rows.reduce((s, q) => s + q.v, 0) / n;
+    const ys = rows.map((q) => (q.w * q.w) / 4 + q.v * q.v);
+    const my = ys.reduce((s, y) => s + y, 0) / n;
+    let sxy = 0, sxx = 0;
+    rows.forEach((q, i) => { sxy += (q.v - mv) * (ys[i]! - my); sxx += (q.v - mv) ** 2; });
+    const B = sxx > 1e-9 ? sxy / sxx : 0;
+    return { mv, B };
+  };
+  const solve = (rows: readonly { w: number; v: number }[]) => {
+    const { mv, B } = line(rows);
+    const reach = CHORD_CENTRE_REACH * r0;
+    const cv = Math.max(mv - reach, Math.min(mv + reach, B / 2));
+    const R2 = rows.reduce((s, q) => s + (q.w * q.w) / 4 + (q.v - cv) ** 2, 0) / rows.length;
+    return { R: Math.sqrt(Math.max(R2, 0)), cv };
+  };
+  const half = (R: number, cv: number, v: number) => Math.sqrt(Math.max(0, R * R - (v - cv) ** 2));
+  let rows = widths.slice();
+  let c = solve(rows);
+  const off = rows.map((q) => Math.abs(q.w / 2 - half(c.R, c.cv, q.v)));
+  const bound = Math.max(0.3, 3 * [...off].sort((x, y) => x - y)[off.length >> 1]!);
+  const kept = rows.filter((_, i) => off[i]! <= bound);
+  if (kept.length >= 3 && kept.length < rows.length) { rows = kept; c = solve(rows); }
+  return c;
+}
+/** How far (landmark radii) the chords may put the iris's centre row from the band's middle: 0.5, where a chord is 13 % short. */
+const CHORD_CENTRE_REACH = 0.5;
+
 function solve3(m: number[], rhs: number[]): [number, number, number] | null {
   const det = (a: number[]) => a[0]! * (a[4]! * a[8]! - a[5]! * a[7]!) - a[1]! * (a[3]! * a[8]! - a[5]! * a[6]!) + a[2]! * (a[3]! * a[7]! - a[4]! * a[6]!);
   const d = det(m);

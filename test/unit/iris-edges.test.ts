@@ -236,6 +236,23 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     expect(Math.abs(fit.diameter / (2 * eye.R) - 1)).toBeLessThan(0.03);
   });
 
+  it('measures a narrow lid opening off the iris\'s middle by the curvature of its chords, within 2 % (0.6-1.3 % small; the median chord read it 2.4-3.1 % small)', () => {
+    // A smile whose opening lies above the iris's middle (rows -0.55 .. -0.1 R) and one below it: no row
+    // passes through the centre, so every chord is short of the diameter.
+    for (const [upper, lower] of [[-0.55, -0.1], [0.1, 0.5]] as const) {
+      for (const R of [7.5, 10]) {
+        const eye: EyeSpec = { cx: 40.3, cy: 30.6, R, upper: upper * R, lower: lower * R, gaussian: 0.7 };
+        const fit = fitIrisEdges(drawEye(eye), input(eye, { dy: (upper + lower) * 0.5 * R, scale: 1.05 }));
+        expect(fit.ok).toBe(true);
+        expect(Math.abs(fit.diameter / (2 * eye.R) - 1)).toBeLessThan(0.02);
+        // With noise and the landmark centre on the iris's middle: 0.6-2.7 % small (the median: up to 3.6 %).
+        const noisy = fitIrisEdges(drawEye({ ...eye, noise: 3 }), input(eye, { scale: 1.05 }));
+        expect(noisy.ok).toBe(true);
+        expect(Math.abs(noisy.diameter / (2 * eye.R) - 1)).toBeLessThan(0.03);
+      }
+    }
+  });
+
   it('tells sclera from eyelid skin by colour: lashes wider than the iris on a smile\'s upper rows do not widen it', () => {
     // A smile: on the rows above 0.1 R over the centre no sclera shows, lashes reach 1.15 R out and the lid's
     // skin begins there; the bright side of those rows is skin, and their edges are the lashes'.
