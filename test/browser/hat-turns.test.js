@@ -27,6 +27,7 @@ describe('hat plugin: the hat line follows the head (real MediaPipe, real WebGL)
       ...[0, 25, 50, 100, 150, 200].map((k) => [`clip-${k}`, k]),
     ];
     const rows = [];
+    const sideSpans = [];
     // One viewer for every case (one tracking worker, one model load), sized to each image's aspect.
     let viewer = null, img = null;
     try {
@@ -58,7 +59,15 @@ describe('hat plugin: the hat line follows the head (real MediaPipe, real WebGL)
         const ear = ears[0].z < ears[1].z ? ears[0] : ears[1];
         const side = { x: ear.x + 13 * up.x, y: ear.y + 13 * up.y, z: ear.z + 13 * up.z };
         const sp = project(viewer, img, side);
-        const sideEdge = d.lowestIn(sp.x);
+        // Not where that column runs down the hat's silhouette side: there one pixel to the side moves the
+        // lowest drawn pixel by several (the group-man-mirrored still read -1.2 or -6.0 mm as the face scale
+        // moved by 0.5 %). The 7 columns around it must end within 6 px of each other (steeper than 45 degrees
+        // is the side, not the cuff's lower edge); else the side is not measured on that case.
+        const near = [-3, -2, -1, 0, 1, 2, 3].map((dx) => d.lowestIn(sp.x + dx));
+        const ends = near.filter((y) => y !== null);
+        const onSide = ends.length < near.length || Math.max(...ends) - Math.min(...ends) > 6;
+        const sideEdge = onSide ? null : near[3];
+        sideSpans.push(`${name} ${ends.length ? Math.max(...ends) - Math.min(...ends) : '-'}`);
         const sideMm = sideEdge === null ? NaN : ((sideEdge - sp.y) / pxScale(viewer, img)) * (side.z / viewer.frameState.intrinsics.fy);
         rows.push({ name, yaw: yawDeg(face), mm, sideMm, edge, anchorY: a.y, brow, scale: face.modelScale });
         assert(edge < brow, `${name}: the cuff ends above the brows (${edge} vs ${brow.toFixed(0)})`);
@@ -66,6 +75,7 @@ describe('hat plugin: the hat line follows the head (real MediaPipe, real WebGL)
     } finally {
       viewer?.remove();
     }
+    console.log(`near-side column spans (px): ${sideSpans.join(', ')}`);
     console.log('beanie hat line vs the forehead anchor:\n' + rows.map((r) => `  ${r.name.padEnd(20)} yaw ${r.yaw.toFixed(1).padStart(6)} deg  modelScale ${r.scale.toFixed(3)}  front ${r.mm >= 0 ? '+' : ''}${r.mm.toFixed(2)} mm, near side ${r.sideMm >= 0 ? '+' : ''}${r.sideMm.toFixed(2)} mm (px: edge ${r.edge}, anchor ${r.anchorY.toFixed(1)}, brows ${r.brow.toFixed(0)})`).join('\n'));
     for (const r of rows) {
       assert(Math.abs(r.mm) <= 5, `${r.name} (yaw ${r.yaw.toFixed(0)} deg): the hat line is ${r.mm.toFixed(1)} mm from the forehead anchor`);
