@@ -120,7 +120,9 @@ export function estimateFacePose(
     const p = applyMat3(pose.rotation, model[i]!);
     return projectPoint(k, { x: p.x + pose.translation.x, y: p.y + pose.translation.y, z: p.z + pose.translation.z });
   };
-  const eye = (centreId: number, pair: readonly number[], edge: IrisEdgePoints | null | undefined): EyeIrisMeasure => {
+  // Each eye's measure from its image fit, or (null) from its landmarks: 0 the right eye, 1 the left.
+  const eye = (i: 0 | 1, edge: IrisEdgePoints | null | undefined): EyeIrisMeasure => {
+    const [centreId, pair] = i === 0 ? [FACE.rightIrisCentre, FACE.rightIris] : [FACE.leftIrisCentre, FACE.leftIris];
     const { axis, modelPx } = projectedIrisAxis(pose, k, centreId);
     if (edge) {
       // The limbus is a circle in the face's frontal plane: compare with the flat canonical diameter.
@@ -132,10 +134,7 @@ export function estimateFacePose(
     const landmarkModelPx = alongAxis(project(pair[0]!), project(pair[1]!), axis);
     return { seenPx, modelPx: landmarkModelPx, irisScale: seenPx / landmarkModelPx, source: 'landmarks' };
   };
-  const eyes: [EyeIrisMeasure, EyeIrisMeasure] = [
-    eye(FACE.rightIrisCentre, FACE.rightIris, edges?.right),
-    eye(FACE.leftIrisCentre, FACE.leftIris, edges?.left),
-  ];
+  const eyes: [EyeIrisMeasure, EyeIrisMeasure] = [eye(0, edges?.right), eye(1, edges?.left)];
   let fromEdges = eyes.filter((e) => e.source === 'edges');
   // A fit on grey alone after its colour-checked fit failed (`greyFallback`) skipped the test that tells sclera
   // from a lid's skin: on a smile's narrow opening at 640x360 such fits read 10-42 % wide, frame after frame,
@@ -147,7 +146,7 @@ export function estimateFacePose(
   const fallback = [!!edges?.right?.greyFallback, !!edges?.left?.greyFallback];
   const noiseBound = [!!edges?.right?.colourNoiseBound, !!edges?.left?.colourNoiseBound];
   const reject = (i: 0 | 1) => {
-    eyes[i] = { ...eye(i === 0 ? FACE.rightIrisCentre : FACE.leftIrisCentre, i === 0 ? FACE.rightIris : FACE.leftIris, null), rejected: true };
+    eyes[i] = { ...eye(i, null), rejected: true };
   };
   if (fromEdges.length === 2 && Math.abs(fromEdges[0]!.irisScale / fromEdges[1]!.irisScale - 1) > EYE_DISAGREEMENT) {
     // A real face's irises are within a few per cent of each other: one fit is wrong (a lid, a shadowed

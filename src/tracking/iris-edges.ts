@@ -546,7 +546,6 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
   return result;
 }
 
-/** Solves the 3x3 system m x = rhs (row-major m) by Cramer's rule; null when singular. */
 /**
  * The circle a band of chords lies on, with the curvature a circle must have: a chord of width w at offset v
  * across the axis satisfies w^2 / 4 + v^2 = (R^2 - cv^2) + 2 cv v, linear in v, so a least-squares line
@@ -574,7 +573,7 @@ function chordCircle(widths: readonly { w: number; v: number }[], r0: number): {
     return { R: Math.sqrt(Math.max(R2, 0)), cv };
   };
   const half = (R: number, cv: number, v: number) => Math.sqrt(Math.max(0, R * R - (v - cv) ** 2));
-  let rows = widths.slice();
+  let rows = widths;
   let c = solve(rows);
   const off = rows.map((q) => Math.abs(q.w / 2 - half(c.R, c.cv, q.v)));
   const bound = Math.max(0.3, 3 * [...off].sort((x, y) => x - y)[off.length >> 1]!);
@@ -585,6 +584,7 @@ function chordCircle(widths: readonly { w: number; v: number }[], r0: number): {
 /** How far (landmark radii) the chords may put the iris's centre row from the band's middle: 0.5, where a chord is 13 % short. */
 const CHORD_CENTRE_REACH = 0.5;
 
+/** Solves the 3x3 system m x = rhs (row-major m) by Cramer's rule; null when singular. */
 function solve3(m: number[], rhs: number[]): [number, number, number] | null {
   const det = (a: number[]) => a[0]! * (a[4]! * a[8]! - a[5]! * a[7]!) - a[1]! * (a[3]! * a[8]! - a[5]! * a[6]!) + a[2]! * (a[3]! * a[7]! - a[4]! * a[6]!);
   const d = det(m);
