@@ -2,9 +2,9 @@
 // posed at a known pose, rendered through a known K): the real HandLandmarker on the pixels, the SDK's hand
 // tracker with the scale a card flat beside the fingers gives (helpers/hand-render.js `trackUnderCard`: the
 // card flow's own rule with the card's pose known exactly), then the ring's placement and breadth against the truth: the rig's joints (MCP and PIP of the ring
-// finger, the band at 0.5 between them) and the skinned mesh's own cross-section there (vertices skinned
-// mainly to the ring finger's proximal phalanx, within 3 mm of the band's plane, their extent across the
-// view). No ground truth comes from the ring's code.
+// finger, the band at 0.5 between them) and the skinned mesh's own cross-section there (the surface cut by
+// the band's plane, as drawn, without the web: `fingerBreadthAt`; its extent across the view). No ground
+// truth comes from the ring's code.
 import * as THREE from 'three';
 import { assert } from './helpers/assert.js';
 import { loadVision, MODELS } from './helpers/mediapipe.js';
@@ -27,7 +27,7 @@ const unit = (a) => { const l = len(a); return { x: a.x / l, y: a.y / l, z: a.z 
 describe('ring on the rendered rigged hand (known pose, K and scale)', function () {
   this.timeout(600000);
   // The issue asks for 3 mm, 10 degrees, 0.5 mm and one US size against the rig; measured (docs/items/ring.md)
-  // the SDK is far from that on this hand (position 3.8-14.7 mm, breadth -2.8 to -2.0 mm), and the cause is
+  // the SDK is far from that on this hand (position 1.2-6.1 mm, breadth -1.5 to -0.65 mm), and the cause is
   // where MediaPipe puts this rendered hand's landmarks (its ring-finger MCP 11-34 px distal of the rig's
   // joint, logged as mcpLandmarkPx), not the ring's steps. So this test asserts what the ring's steps must
   // get right (the side facing the camera, the band on the finger in the image within one finger breadth,
@@ -88,8 +88,8 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       // The top of the band against the rig's own back of the hand: the canonical frame's -Z (palm is +Z).
       const back = unit(sub(toCv(new THREE.Vector3(0, 0, -1).applyMatrix4(hand.object.matrixWorld)), toCv(new THREE.Vector3(0, 0, 0).applyMatrix4(hand.object.matrixWorld))));
       const topErr = (Math.acos(Math.min(1, dot({ x: p.pose.rotation[2], y: p.pose.rotation[5], z: p.pose.rotation[8] }, back))) * 180) / Math.PI;
-      // Truth breadth: skinned vertices of the ring finger's proximal phalanx within 3 mm of the band's plane.
-      const { breadth: trueBreadth, vertices: n } = fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', tc, tAxis);
+      // Truth breadth: the section of the ring finger's proximal phalanx by the band's plane.
+      const { breadth: trueBreadth, points: n } = fingerBreadthAt(hand, 'ring-finger-phalanx-proximal', tc, tAxis);
       const m = measureFinger({ intrinsics: K, segmentation: null, imageSize: { width: K.width, height: K.height } }, { ...h, image: gray }, p, 'ring', 13, 14, 0.5);
       const trueUs = (trueBreadth - 11.63) / 0.8128;
       // The mesh's breadth where the SDK's sections actually lie (MediaPipe's landmarks are not the rig's
@@ -115,7 +115,7 @@ describe('ring on the rendered rigged hand (known pose, K and scale)', function 
       rows.push({ pose: pose.name, websT: byWebs ? +byWebs.t.toFixed(3) : null, factor: +factor.toFixed(3), palmLengthFactor: +(a / b).toFixed(3), rigPalmMm: +a.toFixed(1), worldPalmMm: +b.toFixed(1), worldSizeCorrection: h.scale.worldSizeCorrection ?? 1,
         // Under the average-hand prior alone (no card): the band's depth error.
         priorDepthErrMm: +(placeRing(prior.joints, 'Right', 'ring', 0.5).centre.z - tc.z).toFixed(1), anchor: webs ? 'webs' : 'landmarks', position: +position.toFixed(3), landmarksPosErrMm: +len(sub(atLandmarks.centre, tc)).toFixed(2), landmarksImgErrPx: +imgErrOf(atLandmarks).toFixed(1), posErrMm: +posErr.toFixed(2), depthErrMm: +(p.centre.z - tc.z).toFixed(1), imgErrPx: +imgErr.toFixed(1), mcpLandmarkPx: lmOff(13), pipLandmarkPx: lmOff(14), axisDeg: +axisErr.toFixed(1), topDeg: +topErr.toFixed(1), facing: p.facing,
-        trueBreadthMm: +trueBreadth.toFixed(2), vertices: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, truthAtSectionsPx: atSectionsPx === null ? null : +atSectionsPx.toFixed(1), edgeErrPct: atSectionsPx === null ? null : +((m.px.breadthPx / atSectionsPx - 1) * 100).toFixed(1), depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
+        trueBreadthMm: +trueBreadth.toFixed(2), sectionPoints: n, breadthMm: m ? +m.breadth.toFixed(2) : null, breadthErrMm: m ? +(m.breadth - trueBreadth).toFixed(2) : null, sigmaMm: m ? +m.uncertainty.toFixed(2) : null, trueUs: +trueUs.toFixed(2), recommended: advice?.recommendedSize ?? null, breadthPx: +((trueBreadth * K.fx) / tc.z).toFixed(1), measuredPx: m ? +m.px.breadthPx.toFixed(1) : null, truthAtSectionsPx: atSectionsPx === null ? null : +atSectionsPx.toFixed(1), edgeErrPct: atSectionsPx === null ? null : +((m.px.breadthPx / atSectionsPx - 1) * 100).toFixed(1), depthMm: m ? +m.depth.toFixed(1) : null, trueDepthMm: +tc.z.toFixed(1) });
     }
     console.log(JSON.stringify(rows, null, 1));
     r.dispose();

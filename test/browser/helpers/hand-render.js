@@ -419,12 +419,24 @@ export const toCv = (v) => ({ x: v.x * 1000, y: -v.y * 1000, z: -v.z * 1000 });
 
 /**
  * The rendered finger's breadth across the view at a point of its phalanx, from the skinned mesh itself (the
- * truth for a finger measurement): the vertices skinned mainly to `bone` (for example
- * 'ring-finger-phalanx-proximal') within `slabMm` of the plane through `centre` (OpenCV mm) perpendicular to
- * the phalanx's unit `axis`, their extent along the direction across the finger and the line of sight.
- * Returns { breadth, vertices }.
+ * truth for a finger measurement): the surface's section by the plane through `centre` (OpenCV mm)
+ * perpendicular to the phalanx's unit `axis`, its extent along the direction across the finger and the line
+ * of sight. The section is cut from the triangles with a vertex skinned mainly to `bone` (for example
+ * 'ring-finger-phalanx-proximal'), as drawn (linear between vertices). Near the knuckle those triangles run on
+ * into the interdigital webs; the finger's own section is the part within 1.25 times its half-breadth 5 mm
+ * further along (where no web is cut) of the axis. Why not the vertices near the plane: this mesh's vertex
+ * rings lie about 4 mm apart, and the widest within 3 mm of the plane is the web's flare (18.0-18.2 mm
+ * where the section at the band is 16.7-16.9 mm on the ring finger). Returns { breadth, points, radiusMm }.
  */
-export function fingerBreadthAt(hand, bone, centre, axis, slabMm = 3) {
+export function fingerBreadthAt(hand, bone, centre, axis) {
+  const distal = sectionAcross(hand, bone, { x: centre.x + 5 * axis.x, y: centre.y + 5 * axis.y, z: centre.z + 5 * axis.z }, axis, 15);
+  const radiusMm = 1.25 * (distal.breadth / 2);
+  const at = sectionAcross(hand, bone, centre, axis, radiusMm);
+  return { breadth: at.breadth, points: at.points, radiusMm };
+}
+
+/** The extent across the view of the section of `bone`'s triangles by the plane (centre, axis), within `radiusMm` of the centre. */
+function sectionAcross(hand, bone, centre, axis, radiusMm) {
   const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
   const len = Math.hypot(centre.x, centre.y, centre.z);
   const view = { x: centre.x / len, y: centre.y / len, z: centre.z / len };
@@ -433,21 +445,39 @@ export function fingerBreadthAt(hand, bone, centre, axis, slabMm = 3) {
   const across = { x: c.x / cl, y: c.y / cl, z: c.z / cl };
   const mesh = hand.mesh;
   const bones = mesh.skeleton.bones;
-  const si = mesh.geometry.attributes.skinIndex, sw = mesh.geometry.attributes.skinWeight;
-  let lo = Infinity, hi = -Infinity, n = 0;
-  const v = new THREE.Vector3();
-  for (let i = 0; i < si.count; i++) {
+  const g = mesh.geometry;
+  const si = g.attributes.skinIndex, sw = g.attributes.skinWeight;
+  const onBone = (i) => {
     let best = 0, bi = -1;
     for (let k = 0; k < 4; k++) if (sw.getComponent(i, k) > best) { best = sw.getComponent(i, k); bi = si.getComponent(i, k); }
-    if (bones[bi]?.name !== bone) continue;
-    mesh.getVertexPosition(i, v);
-    const q = toCv(v.applyMatrix4(mesh.matrixWorld));
-    const d = { x: q.x - centre.x, y: q.y - centre.y, z: q.z - centre.z };
-    if (Math.abs(dot(d, axis)) > slabMm) continue;
-    const s = dot(d, across);
-    lo = Math.min(lo, s); hi = Math.max(hi, s); n++;
+    return bones[bi]?.name === bone;
+  };
+  const skinned = new Map();
+  const v = new THREE.Vector3();
+  const pos = (i) => {
+    let q = skinned.get(i);
+    if (!q) { mesh.getVertexPosition(i, v); q = toCv(v.applyMatrix4(mesh.matrixWorld)); skinned.set(i, q); }
+    return q;
+  };
+  const index = g.index;
+  const triangles = (index ? index.count : g.attributes.position.count) / 3;
+  let lo = Infinity, hi = -Infinity, points = 0;
+  for (let t = 0; t < triangles; t++) {
+    const ids = [0, 1, 2].map((k) => (index ? index.getX(3 * t + k) : 3 * t + k));
+    if (!ids.some(onBone)) continue;
+    const ps = ids.map(pos);
+    const s = ps.map((q) => dot({ x: q.x - centre.x, y: q.y - centre.y, z: q.z - centre.z }, axis));
+    for (let a = 0; a < 3; a++) {
+      const b = (a + 1) % 3;
+      if ((s[a] > 0) === (s[b] > 0)) continue;
+      const f = s[a] / (s[a] - s[b]);
+      const d = { x: ps[a].x + f * (ps[b].x - ps[a].x) - centre.x, y: ps[a].y + f * (ps[b].y - ps[a].y) - centre.y, z: ps[a].z + f * (ps[b].z - ps[a].z) - centre.z };
+      if (Math.hypot(d.x, d.y, d.z) > radiusMm) continue;
+      const w = dot(d, across);
+      lo = Math.min(lo, w); hi = Math.max(hi, w); points++;
+    }
   }
-  return { breadth: hi - lo, vertices: n };
+  return { breadth: hi - lo, points };
 }
 
 /**
