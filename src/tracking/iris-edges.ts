@@ -7,7 +7,11 @@
  * sclera on each side of the iris along the eye's horizontal axis:
  *
  * 1. Rows parallel to the axis are sampled (bilinear) across the iris's middle (offsets -0.5 .. 0.5 of the
- *    landmark radius in steps of 0.1), each over +/- 1.6 radii.
+ *    landmark radius in steps of 0.05), each over +/- 1.6 radii. The rows are closer than the pixels on a
+ *    small iris (0.4 px at R = 7.5): in a smile's 7 px lid opening at 640x360, steps of 0.1 left two or three
+ *    rows with sclera beside both edges, too few for the colour-checked fit on either of the Obama
+ *    portrait's eyes, and the frame took the landmarks' scale (7-8 % large); the finer rows find the
+ *    opening's edge rows and fit both eyes within 4 % (docs/scale.md).
  * 2. On each row, each side's edge is a local maximum of the smoothed intensity gradient of the right
  *    sign (bright sclera outside, dark iris inside) within +/- 30 % of the landmark radius of where the
  *    landmarks' circle crosses the row: the strongest after weighting by closeness to that point
@@ -57,7 +61,7 @@ export interface EyeImage {
 }
 
 export interface IrisEdgeOptions {
-  /** Row offsets across the axis, in landmark radii. */
+  /** Row offsets across the axis, in landmark radii (default -0.5 .. 0.5 in steps of 0.05). */
   rows?: readonly number[];
   /** The band of rows is also tried this far (landmark radii) above and below the landmark centre; 0: only around it. */
   bandShift?: number;
@@ -71,8 +75,14 @@ export interface IrisEdgeOptions {
   window?: number;
   /** Least sclera-minus-iris step, grey levels (0-255). */
   minContrast?: number;
-  /** Least number of rows with both edges. */
+  /** Least number of edge points on each side (one a row). */
   minRows?: number;
+  /**
+   * Least spread of each side's edge points across the axis, px. Rows closer than a pixel sample the same
+   * pixels (bilinear): on a 16 px iris three rows 0.4 px apart are one row read three times, and one such fit
+   * on a dim clip's frame read the iris 9 % small.
+   */
+  minSpanPx?: number;
   /** Accepted diameter relative to the landmarks' horizontal diameter: [min, max]. */
   landmarkBounds?: readonly [number, number];
   /** Largest RMS row residual of the circle fit, px, and relative to the radius (the larger applies). */
@@ -104,7 +114,7 @@ export interface IrisEdgeOptions {
 }
 
 export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
-  rows: [-0.5, -0.4, -0.3, -0.2, -0.1, 0, 0.1, 0.2, 0.3, 0.4, 0.5],
+  rows: Array.from({ length: 21 }, (_, i) => +(-0.5 + 0.05 * i).toFixed(2)),
   bandShift: 0.15,
   minCurvatureBand: 0.5,
   maxCentreShift: 0.35,
@@ -112,6 +122,7 @@ export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
   window: 0.3,
   minContrast: 12,
   minRows: 3,
+  minSpanPx: 1,
   landmarkBounds: [0.72, 1.08],
   maxResidualPx: 0.6,
   maxResidualRel: 0.07,
@@ -490,16 +501,17 @@ function fitIrisEdgesOnce(img: EyeImage, iris: IrisInput, options: IrisEdgeOptio
     kept = next;
     if (!fit()) return failed('residual', { rowsFound });
   }
+  const spread = (side: number) => {
+    const vs = kept.filter((q) => q.side === side).map((q) => q.v);
+    return Math.max(...vs) - Math.min(...vs);
+  };
+  if (Math.min(spread(-1), spread(1)) < o.minSpanPx) return failed('rows', { rowsFound });
   let residual = Math.sqrt(kept.reduce((sum, q) => sum + residualOf(q) ** 2, 0) / kept.length);
   // A narrow band of rows (a squint, a small iris under low lids) does not show the circle's curvature:
   // its radius is then unreliable. Use the chords instead, with the curvature a circle must have
   // (`chordCircle`): where a smile's lids hide the centre row, every visible chord is short of the diameter,
   // and their median read the Obama portrait's eyes 6-8 % small (a chord 0.35 R off the centre is 6 % short;
   // docs/scale.md).
-  const spread = (side: number) => {
-    const vs = kept.filter((q) => q.side === side).map((q) => q.v);
-    return Math.max(...vs) - Math.min(...vs);
-  };
   if (Math.max(spread(-1), spread(1)) < o.minCurvatureBand * r0) {
     const widths: { w: number; mid: number; v: number }[] = [];
     for (const l of kept.filter((q) => q.side < 0)) {

@@ -18,10 +18,13 @@
 //
 // Asserted (regression guards at what the detector reaches now; the issue's targets are printed beside them
 // and are NOT all met, see docs/scale.md): of the frames where FaceLandmarker finds the face (the flow needs
-// it), the card is measured (a confident card consistent with the face, auto-confirmable) on at least 78 %
-// (target 90 %: 34 of 43 frames, 79 %; 36 of 43 before the Obama portrait was re-labelled on 2026-12-18, which
-// renders it 5.4 % smaller: two of its frames now find a wrong outline, 9 and 12 px off, and go to the corner
-// editor, as they should); no measured frame has a corner more than 2 px off (wrong outlines go to the corner editor);
+// it), the card is measured (a confident card consistent with the face, auto-confirmable) on at least 83 %
+// (target 90 %: 36 of 43 frames, 84 %, since the iris rows lie 0.05 radii apart, which moved the face the card
+// is checked against: the loyalty card on the business photo at 65 degrees and the transit card on the Obama
+// portrait at 58 degrees are measured now, corners 1.16 and 0.12 px off; 34 of 43 before; 36 of 43 before the Obama
+// portrait was re-labelled on 2026-12-18, which renders it 5.4 % smaller: two of its frames find a wrong
+// outline, 9 and 12 px off, and go to the corner editor, as they should); no measured frame has a corner more
+// than 2 px off (wrong outlines go to the corner editor);
 // PD error median at most 1 %; the stated PD error (one sigma) covers the observed one at 2.5 sigma on at
 // least 90 % of measured frames. The worst PD error is printed (target 2.5 %). A table per design is printed.
 import { assert } from './helpers/assert.js';
@@ -195,7 +198,7 @@ describe('ID-1 card ruler on printed card designs (renders with known geometry)'
     const rel = good.map((r) => r.pdErrPx / Math.SQRT2 / r.irisPx);
     lines.push(`iris-centre error on ${good.length} frames with corners within 1 px: rms ${(Math.sqrt(rel.reduce((a, v) => a + v * v, 0) / rel.length) * 100).toFixed(2)} % of the iris diameter per eye (PD error px / sqrt 2 / iris px; median iris ${median(good.map((r) => r.irisPx)).toFixed(1)} px)`);
     console.log(lines.join('\n'));
-    assert(measured.length >= 0.78 * withFace.length, `card measured on ${measured.length} of ${withFace.length} frames with a face`);
+    assert(measured.length >= 0.83 * withFace.length, `card measured on ${measured.length} of ${withFace.length} frames with a face`);
     assert(worstCorner <= 2, `a measured (auto-confirmable) card is ${worstCorner.toFixed(2)} px off`);
     assert(median(errs) <= 0.01, `PD median error ${(100 * median(errs)).toFixed(2)} %`);
     assert(covered >= 0.9 * measured.length, `stated PD error covers the observed one on ${covered} of ${measured.length} frames`);

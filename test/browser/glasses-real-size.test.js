@@ -19,8 +19,9 @@
 // thickness behind the lens plane is included in that prediction).
 //
 // The issue's targets: median |error| <= 2 %, worst <= 5 % (both measures), PD within 1.5 mm of the
-// labels. The medians are asserted at their target; the worst case and the PD are printed against their
-// targets and guarded at the level reached (see the GUARD constants). A render on which FaceLandmarker finds no face is listed and left out (at most two of 21).
+// labels. The medians and the worst case are asserted at their targets, and the business photo's PD; the
+// Obama portrait's PD is printed against its target and guarded at the level reached (see the GUARD
+// constants). A render on which FaceLandmarker finds no face is listed and left out (at most two of 21).
 // The table is printed; docs/scale.md has the before/after tables.
 import * as THREE from 'three';
 import '/dist/define.js';
@@ -42,13 +43,11 @@ const CASES = [
   { fov: 65, width: 1280, height: 720, d: 550, yaw: 20, ox: 0 },
   { fov: 55, width: 1280, height: 720, d: 380, yaw: -5, ox: 15 },
   { fov: 60, width: 640, height: 360, d: 450, yaw: 8, ox: 0 },
-  // Frontal at 640x360 the Obama portrait's 14 px irises sit in a smile's narrow opening: the right eye's
-  // colour-checked fit fails on every frame and its fit on grey alone reads 10-21 % wide. That fit used to win
-  // against the left eye's checked one (more rows): the frame was drawn 20.4 % large, PD 11.1 mm short. Then
-  // a disagreeing grey-only fit was dropped, and one frame whose two fallbacks agreed (17.1 and 15.8 px, both
-  // on lid skin) still drew it 10.5 % large. Now two agreeing fallbacks count only on a dim frame, where the
-  // colour test fails on noise (face-pose.ts); against the re-labelled irises both eyes fall back on every
-  // frame here, and the frame takes the landmarks' scale.
+  // Frontal at 640x360 the Obama portrait's 14 px irises sit in a smile's 7 px lid opening. With rows 0.1
+  // radii apart too few rows saw sclera beside both edges: both eyes' colour-checked fits failed on every frame
+  // and the frame took the landmarks' scale (7-8 % large, PD 4.1-4.6 mm short; grey-only fits there take lid
+  // skin and are not believed in good light, face-pose.ts). With rows 0.05 radii apart (at least a pixel in
+  // all on each side) both eyes fit with their colour check (iris-edges.ts; docs/scale.md).
   { fov: 60, width: 640, height: 360, d: 450, yaw: 0, ox: 0 },
 ];
 
@@ -265,19 +264,18 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
   });
 
   // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: both medians
-  // (a frame's two eyes are one measure, so the flat render's opposite per-eye errors cancel) and the PD on
-  // the business photo. Not met, printed against the targets and guarded a little above the level reached so
-  // they cannot regress unseen: the worst case and the Obama portrait's PD. Against its blind re-labelled
-  // irises (test/fixtures/iris-labels.json, 'relabelled'; the first labels averaged chords below the hidden
-  // centre row and read its HVID 5.4 % short) it reads 2.1-2.8 % small at 1280x720 (PD +1.3 to +1.8 mm), and at
-  // 640x360 both eyes' colour-checked fits fail on every frame (14 px irises in a smile's narrow opening): the
-  // fallbacks are not believed in good light, and the landmarks' scale draws the frame 7-8 % large (PD 4.1-4.6
-  // mm short; docs/scale.md). Every figure is the same from run to run: a still's landmarks, pose filter and
-  // fit reports are on the tracker's still clock.
+  // (a frame's two eyes are one measure, so the flat render's opposite per-eye errors cancel), the worst case
+  // (3.07 % camera, 3.52 % pixels since the iris rows lie 0.05 radii apart; 7.71 % before, the Obama portrait
+  // at 640x360 on the landmarks' scale) and the PD on the business photo. Not met, printed against the target
+  // and guarded a little above the level reached so it cannot regress unseen: the Obama portrait's PD, 12 of 14
+  // within 1.5 mm, worst 1.57 mm (at 1280x720 its scale reads 1.7-2.6 % small against its blind re-labelled
+  // irises, test/fixtures/iris-labels.json 'relabelled', whose mean is itself uncertain by 2.8 %;
+  // docs/scale.md). Every figure is the same from run to run: a still's landmarks, pose filter and fit reports
+  // are on the tracker's still clock.
   const TARGET = { median: 2, worst: 5, pdMm: 1.5 };
-  const GUARD = { within5Missing: 2, worst: 8.5, pdMmBusiness: TARGET.pdMm, pdMm: 5 };
+  const GUARD = { within5Missing: 0, worst: TARGET.worst, pdMmBusiness: TARGET.pdMm, pdMm: 2 };
 
-  it('draws the frame within 2 % median of the predicted width (camera and pixels; worst case guarded)', () => {
+  it('draws the frame within 2 % median and 5 % worst of the predicted width (camera and pixels)', () => {
     assert(rows.length === 3 * CASES.length, `all renders measured (${rows.length})`);
     // MediaPipe misses the face on a render now and then (the face-painted photo turned 20 degrees):
     // that is the detector's limit, not the scale's; such renders are listed in the table and left out

@@ -224,9 +224,29 @@ describe('fitIrisEdges: sub-pixel horizontal limbus edges', () => {
     const eye: EyeSpec = { cx: 40.3, cy: 30.6, R: 11.0, upper: -0.12 * 11 };
     const fit = fitIrisEdges(drawEye(eye), input(eye, { dy: 0.5 }));
     expect(fit.ok).toBe(true);
-    // Rows -0.5 .. -0.2 R are under the lid: at most 7 of the 11 rows have edges.
-    expect(fit.rowsFound).toBeLessThanOrEqual(7);
+    // Rows -0.5 .. -0.15 R are under the lid: at most 13 of the 21 rows have edges.
+    expect(fit.rowsFound).toBeLessThanOrEqual(13);
     expect(Math.abs(fit.diameter - 2 * eye.R)).toBeLessThan(0.15);
+  });
+
+  it('refuses edge points from rows less than a pixel apart (one row read several times)', () => {
+    const eye: EyeSpec = { cx: 40.3, cy: 30.6, R: 10.0 };
+    // Five rows 0.2 px apart (0.02 R): 0.8 px in all, one pixel row read five times.
+    const rows = [-0.04, -0.02, 0, 0.02, 0.04];
+    const close = fitIrisEdges(drawEye(eye), input(eye), { rows });
+    expect(close.ok).toBe(false);
+    expect(close.reason).toBe('rows');
+    expect(fitIrisEdges(drawEye(eye), input(eye), { rows, minSpanPx: 0 }).ok).toBe(true);
+    // The same five rows 0.3 px apart (1.2 px in all) count.
+    expect(fitIrisEdges(drawEye(eye), input(eye), { rows: rows.map((v) => 1.5 * v) }).ok).toBe(true);
+  });
+
+  it('fits a 14 px iris through a 2.4 px lid opening within 2 % (its chords, 0.36 px apart)', () => {
+    const eye: EyeSpec = { cx: 40.3, cy: 30.6, R: 7.2, upper: -1.2, lower: 1.2, gaussian: 0.7 };
+    const fit = fitIrisEdges(drawEye(eye), input(eye, { scale: 1.06 }));
+    expect(fit.ok).toBe(true);
+    expect(fit.rowsUsed).toBeGreaterThanOrEqual(5);
+    expect(Math.abs(fit.diameter / (2 * eye.R) - 1)).toBeLessThan(0.02);
   });
 
   it('measures a narrow lid opening (a smile: +/- 0.25 R) by its chords, within 3 %', () => {
