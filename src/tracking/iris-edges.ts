@@ -25,9 +25,13 @@
  * 3. A circle is fitted to the edge points of both sides (algebraic least squares, refitted without the
  *    points far from it): its centre need not be the landmark centre (often a pixel or two off). The
  *    result is its diameter and the two ends of its diameter along the axis (the horizontal diameter).
- *    When neither side's points span half a radius vertically (a squint), the curvature is not
- *    seen and the median chord of the rows with both edges is used instead. The radius is corrected for
- *    the blur: a Gaussian blur of sigma px moves a disc's half-way contour inwards by sigma^2 / (2 R).
+ *    When neither side's points span 0.3 radii vertically (a squint), the curvature is not seen and
+ *    the chords of the rows with both edges are used instead, with the curvature a circle must have
+ *    (`chordCircle`). (Half a radius with rows 0.1 radii apart; with twice the points the circle holds at
+ *    0.3, and it keeps the one-sided points the chords drop: on the Obama portrait's smile at 1280x720 the
+ *    chords drew four of five frames 1.7-2.4 % small, the circle all five 0.03-1.4 % small; docs/scale.md.)
+ *    The radius is corrected for the blur: a Gaussian blur of sigma px moves a disc's half-way contour
+ *    inwards by sigma^2 / (2 R).
  *    The band of rows is tried at three heights (landmark centre, +/- 0.15 radii) and the trusted fit with
  *    the smallest relative residual kept (a landmark centre off the iris's middle puts rows on a lid).
  * 4. The fit is refused (`ok: false`, with a reason) when either side has too few edge points, when the
@@ -116,7 +120,7 @@ export interface IrisEdgeOptions {
 export const IRIS_EDGE_DEFAULTS: Required<IrisEdgeOptions> = {
   rows: Array.from({ length: 21 }, (_, i) => +(-0.5 + 0.05 * i).toFixed(2)),
   bandShift: 0.15,
-  minCurvatureBand: 0.5,
+  minCurvatureBand: 0.3,
   maxCentreShift: 0.35,
   relativeContrast: 0.5,
   window: 0.3,

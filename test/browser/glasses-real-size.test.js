@@ -19,9 +19,8 @@
 // thickness behind the lens plane is included in that prediction).
 //
 // The issue's targets: median |error| <= 2 %, worst <= 5 % (both measures), PD within 1.5 mm of the
-// labels. The medians and the worst case are asserted at their targets, and the business photo's PD; the
-// Obama portrait's PD is printed against its target and guarded at the level reached (see the GUARD
-// constants). A render on which FaceLandmarker finds no face is listed and left out (at most two of 21).
+// labels, all asserted at their targets. A render on which FaceLandmarker finds no face is listed and left
+// out (at most two of 21).
 // The table is printed; docs/scale.md has the before/after tables.
 import * as THREE from 'three';
 import '/dist/define.js';
@@ -263,17 +262,16 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
     console.log(`real-size table (${rows.length} renders, ${tracked.length} with a tracked face; statistics over those)\n${lines.join('\n')}`);
   });
 
-  // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm. Met and asserted: both medians
-  // (a frame's two eyes are one measure, so the flat render's opposite per-eye errors cancel), the worst case
-  // (3.07 % camera, 3.52 % pixels since the iris rows lie 0.05 radii apart; 7.71 % before, the Obama portrait
-  // at 640x360 on the landmarks' scale) and the PD on the business photo. Not met, printed against the target
-  // and guarded a little above the level reached so it cannot regress unseen: the Obama portrait's PD, 12 of 14
-  // within 1.5 mm, worst 1.57 mm (at 1280x720 its scale reads 1.7-2.6 % small against its blind re-labelled
-  // irises, test/fixtures/iris-labels.json 'relabelled', whose mean is itself uncertain by 2.8 %;
-  // docs/scale.md). Every figure is the same from run to run: a still's landmarks, pose filter and fit reports
-  // are on the tracker's still clock.
+  // Issue 9's targets: median |error| <= 2 %, worst <= 5 %, PD within 1.5 mm: all met and asserted since
+  // stop 22 (iris rows 0.05 radii apart, a circle fitted where the edge points span 0.3 radii). Before:
+  // worst 7.71 % (the Obama portrait at 640x360 on the landmarks' scale) and the Obama PD 1.3-4.6 mm off.
+  // A frame's two eyes are one measure, so the flat render's opposite per-eye errors cancel. The Obama
+  // portrait's labels are circles through the edges of the rows below its hidden centre row, as the SDK's
+  // fit is on that smile: the model is shared (test/fixtures/iris-labels.json 'relabelled'; their mean is
+  // uncertain by 2.8 %; docs/scale.md). Every figure is the same from run to run: a still's landmarks, pose
+  // filter and fit reports are on the tracker's still clock.
   const TARGET = { median: 2, worst: 5, pdMm: 1.5 };
-  const GUARD = { within5Missing: 0, worst: TARGET.worst, pdMmBusiness: TARGET.pdMm, pdMm: 2 };
+  const GUARD = { within5Missing: 0, worst: TARGET.worst, pdMmBusiness: TARGET.pdMm, pdMm: TARGET.pdMm };
 
   it('draws the frame within 2 % median and 5 % worst of the predicted width (camera and pixels)', () => {
     assert(rows.length === 3 * CASES.length, `all renders measured (${rows.length})`);
@@ -294,7 +292,7 @@ describe('glasses at true size: hand-labelled irises, known cameras (real MediaP
     }
   });
 
-  it('reads the PD against the labelled PD (target 1.5 mm; guarded)', () => {
+  it('reads the PD within 1.5 mm of the labelled PD', () => {
     const withPd = rows.filter((r) => r.pdTrue && Number.isFinite(r.pd));
     assert(withPd.length >= 2 * CASES.length - 1, `PD read on the renders of the two photos with both eyes labelled (${withPd.length})`);
     const errs = withPd.map((r) => Math.abs(r.pd - r.pdTrue));
