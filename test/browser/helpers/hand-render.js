@@ -429,20 +429,15 @@ export const toCv = (v) => ({ x: v.x * 1000, y: -v.y * 1000, z: -v.z * 1000 });
  * where the section at the band is 16.7-16.9 mm on the ring finger). Returns { breadth, points, radiusMm }.
  */
 export function fingerBreadthAt(hand, bone, centre, axis) {
-  const distal = sectionAcross(hand, bone, { x: centre.x + 5 * axis.x, y: centre.y + 5 * axis.y, z: centre.z + 5 * axis.z }, axis, 15);
+  const surface = boneTriangles(hand, bone);
+  const distal = sectionAcross(surface, { x: centre.x + 5 * axis.x, y: centre.y + 5 * axis.y, z: centre.z + 5 * axis.z }, axis, 15);
   const radiusMm = 1.25 * (distal.breadth / 2);
-  const at = sectionAcross(hand, bone, centre, axis, radiusMm);
+  const at = sectionAcross(surface, centre, axis, radiusMm);
   return { breadth: at.breadth, points: at.points, radiusMm };
 }
 
-/** The extent across the view of the section of `bone`'s triangles by the plane (centre, axis), within `radiusMm` of the centre. */
-function sectionAcross(hand, bone, centre, axis, radiusMm) {
-  const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
-  const len = Math.hypot(centre.x, centre.y, centre.z);
-  const view = { x: centre.x / len, y: centre.y / len, z: centre.z / len };
-  const c = { x: axis.y * view.z - axis.z * view.y, y: axis.z * view.x - axis.x * view.z, z: axis.x * view.y - axis.y * view.x };
-  const cl = Math.hypot(c.x, c.y, c.z);
-  const across = { x: c.x / cl, y: c.y / cl, z: c.z / cl };
+/** The triangles of the skinned mesh with a vertex skinned mainly to `bone`, each as three OpenCV-mm points as drawn. */
+function boneTriangles(hand, bone) {
   const mesh = hand.mesh;
   const bones = mesh.skeleton.bones;
   const g = mesh.geometry;
@@ -460,12 +455,25 @@ function sectionAcross(hand, bone, centre, axis, radiusMm) {
     return q;
   };
   const index = g.index;
-  const triangles = (index ? index.count : g.attributes.position.count) / 3;
-  let lo = Infinity, hi = -Infinity, points = 0;
-  for (let t = 0; t < triangles; t++) {
+  const count = (index ? index.count : g.attributes.position.count) / 3;
+  const triangles = [];
+  for (let t = 0; t < count; t++) {
     const ids = [0, 1, 2].map((k) => (index ? index.getX(3 * t + k) : 3 * t + k));
-    if (!ids.some(onBone)) continue;
-    const ps = ids.map(pos);
+    if (ids.some(onBone)) triangles.push(ids.map(pos));
+  }
+  return triangles;
+}
+
+/** The extent across the view of the triangles' section by the plane (centre, axis), within `radiusMm` of the centre. */
+function sectionAcross(triangles, centre, axis, radiusMm) {
+  const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
+  const len = Math.hypot(centre.x, centre.y, centre.z);
+  const view = { x: centre.x / len, y: centre.y / len, z: centre.z / len };
+  const c = { x: axis.y * view.z - axis.z * view.y, y: axis.z * view.x - axis.x * view.z, z: axis.x * view.y - axis.y * view.x };
+  const cl = Math.hypot(c.x, c.y, c.z);
+  const across = { x: c.x / cl, y: c.y / cl, z: c.z / cl };
+  let lo = Infinity, hi = -Infinity, points = 0;
+  for (const ps of triangles) {
     const s = ps.map((q) => dot({ x: q.x - centre.x, y: q.y - centre.y, z: q.z - centre.z }, axis));
     for (let a = 0; a < 3; a++) {
       const b = (a + 1) % 3;
